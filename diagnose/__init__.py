@@ -1,0 +1,1 @@
+"""Diagnose: from the mismatch between simulation and recordings to missing physics."""

@@ -1,0 +1,122 @@
+"""Reading user input: YAML with line numbers, clear errors, suggestions for near-miss names.
+
+Every input error raised by the project is an :class:`InputError`; the command line turns it into
+a message on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from ruamel.yaml import YAML
+from ruamel.yaml.error import YAMLError
+
+
+class InputError(ValueError):
+    """A user input that cannot be used: names the file, the key, its line and what was expected."""
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        file: str | Path | None = None,
+        key: str | None = None,
+        line: int | None = None,
+        expected: str | None = None,
+        suggestions: Iterable[str] = (),
+    ) -> None:
+        self.file = str(file) if file is not None else None
+        self.key = key
+        self.line = line
+        self.expected = expected
+        self.suggestions = list(suggestions)
+        where = ""
+        if self.file:
+            where = self.file + (f":{line}" if line is not None else "")
+        parts = [f"{where}: " if where else ""]
+        if key:
+            parts.append(f"key '{key}': ")
+        parts.append(message)
+        if expected:
+            parts.append(f" (expected {expected})")
+        if self.suggestions:
+            parts.append("; did you mean " + " or ".join(f"'{s}'" for s in self.suggestions) + "?")
+        super().__init__("".join(parts))
+
+
+def closest(name: str, candidates: Iterable[str], n: int = 3) -> list[str]:
+    """Return up to ``n`` candidates that look like ``name`` (typos, case)."""
+    pool = list(candidates)
+    lowered = {c.lower(): c for c in pool}
+    hits = difflib.get_close_matches(name.lower(), list(lowered), n=n, cutoff=0.5)
+    return [lowered[h] for h in hits]
+
+
+def load_yaml(path: str | Path) -> Any:
+    """Load a YAML file keeping line numbers (ruamel round-trip mappings carry ``.lc``)."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("file not found", file=path)
+    yaml = YAML(typ="rt")
+    try:
+        with path.open("r", encoding="utf-8") as handle:
+            data = yaml.load(handle)
+    except YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        raise InputError(f"not valid YAML: {getattr(exc, 'problem', exc)}", file=path,
+                         line=line) from exc
+    if data is None:
+        raise InputError("file is empty", file=path, expected="a YAML mapping")
+    return data
+
+
+def key_line(mapping: Any, key: str) -> int | None:
+    """Line (1-based) of ``key`` in a ruamel mapping, or None when unknown."""
+    lc = getattr(mapping, "lc", None)
+    if lc is None:
+        return None
+    try:
+        return lc.key(key)[0] + 1
+    except (KeyError, TypeError, AttributeError):
+        return None
+
+
+def mapping_line(mapping: Any) -> int | None:
+    """Line (1-based) where a ruamel mapping starts, or None."""
+    lc = getattr(mapping, "lc", None)
+    return lc.line + 1 if lc is not None else None
+
+
+def require_mapping(value: Any, *, file: str | Path | None, key: str, line: int | None) -> Mapping:
+    """Raise unless ``value`` is a mapping."""
+    if not isinstance(value, Mapping):
+        raise InputError(f"got {type(value).__name__}", file=file, key=key, line=line,
+                         expected="a mapping of names to values")
+    return value
+
+
+def check_keys(mapping: Mapping, allowed: Iterable[str], *, file: str | Path | None,
+               section: str, required: Iterable[str] = ()) -> None:
+    """Unknown keys are errors (with the nearest valid name); missing required keys too."""
+    allowed = list(allowed)
+    for key in mapping:
+        if key not in allowed:
+            raise InputError("unknown key", file=file, key=f"{section}{key}",
+                             line=key_line(mapping, key),
+                             expected="one of " + ", ".join(sorted(allowed)),
+                             suggestions=closest(str(key), allowed))
+    for key in required:
+        if key not in mapping:
+            raise InputError("missing", file=file, key=f"{section}{key}",
+                             line=mapping_line(mapping), expected="a value")
+
+
+def as_float(value: Any, *, file: str | Path | None, key: str, line: int | None) -> float:
+    """Convert a YAML scalar to float, or raise naming the key."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InputError(f"got {value!r}", file=file, key=key, line=line, expected="a number")
+    return float(value)

@@ -1,0 +1,31 @@
+"""The common shape of a law entry: a code the kernels switch on and its packed parameters."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from parrt.parameters import Parameter
+
+
+class Law:
+    """Base of friction and wear law entries.
+
+    Subclasses set ``code`` (the integer the numba kernels dispatch on), ``parameters`` (their
+    declarations, in the order the kernel reads them) and ``source``; their docstring says in
+    one sentence what physics they add.
+    """
+
+    code: int = 0
+    parameters: tuple[Parameter, ...] = ()
+    text_parameters: tuple[str, ...] = ()
+    source: str = ""
+
+    @classmethod
+    def pack(cls, values: Mapping[str, float]) -> np.ndarray:
+        """Parameter values [SI] as the float64 array the kernels read."""
+        packed = np.zeros(max(len(cls.parameters), 1))
+        for index, parameter in enumerate(cls.parameters):
+            packed[index] = float(values[parameter.name])
+        return packed

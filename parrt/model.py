@@ -1,0 +1,140 @@
+"""The tyre model: parameters wired into grid, footprint, structure and laws, and its state.
+
+:class:`TyreModel` validates once and holds what the kernels need as arrays;
+:class:`TyreState` is everything that evolves (brush deflections and wear, ring and plate).
+Orchestration (test rig, simulation mode) lives in :mod:`parrt.rig`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from parrt.footprint import FOOTPRINT_MODELS, Footprint, Foundation, roll_stiffness, solve_footprint
+from parrt.friction import FRICTION_LAWS
+from parrt.grid import BrushGrid, build_grid
+from parrt.kernels import N_STRUCTURE
+from parrt.parameters import TyreParameters
+from parrt.ring import Structure, build_structure, scaled_elements, vertical_stiffness
+from parrt.wear import WEAR_LAWS
+
+
+@dataclass
+class TyreState:
+    """Evolving state of one tyre.
+
+    Attributes
+    ----------
+    deflection, tip_velocity : numpy.ndarray
+        Brush tip displacement [m] and tip velocity over the road [m/s], ``(n_theta, n_y, 2)``.
+    pass_energy : numpy.ndarray
+        Frictional energy of each brush's current pass [J].
+    in_contact : numpy.ndarray
+        Whether each brush is in the patch.
+    wear_mass : numpy.ndarray
+        Mass each brush has lost [kg], ``(n_theta, n_y)``: the wear map.
+    rotation : numpy.ndarray
+        Belt spin angle [rad], one element.
+    displacement, velocity, acceleration : numpy.ndarray
+        Ring and plate state (:mod:`parrt.ring`).
+    """
+
+    deflection: np.ndarray
+    tip_velocity: np.ndarray
+    pass_energy: np.ndarray
+    in_contact: np.ndarray
+    wear_mass: np.ndarray
+    rotation: np.ndarray = field(default_factory=lambda: np.zeros(1))
+    displacement: np.ndarray = field(default_factory=lambda: np.zeros(N_STRUCTURE))
+    velocity: np.ndarray = field(default_factory=lambda: np.zeros(N_STRUCTURE))
+    acceleration: np.ndarray = field(default_factory=lambda: np.zeros(N_STRUCTURE))
+
+    @classmethod
+    def new(cls, grid: BrushGrid) -> TyreState:
+        """Undeformed, unworn tyre at rest."""
+        shape = (grid.n_theta, grid.n_y)
+        return cls(np.zeros((*shape, 2)), np.zeros((*shape, 2)), np.zeros(shape),
+                   np.zeros(shape, dtype=bool), np.zeros(shape))
+
+    def copy(self) -> TyreState:
+        """Independent copy."""
+        return TyreState(*(np.array(getattr(self, name)) for name in self.__dataclass_fields__))
+
+    def worn_depth(self, grid: BrushGrid, rho: float) -> np.ndarray:
+        """Worn depth of each brush [m]: lost mass over density and rubber area."""
+        return self.wear_mass / (rho * grid.area[None, :])
+
+
+class TyreModel:
+    """A tyre ready for the kernels.
+
+    Parameters
+    ----------
+    tyre
+        Validated parameters.
+    pitch, rows
+        Override the grid of the parameter set (convergence studies).
+    """
+
+    def __init__(self, tyre: TyreParameters, *, pitch: float | None = None,
+                 rows: int | None = None) -> None:
+        self.tyre = tyre
+        self.grid = build_grid(tyre, pitch=pitch, rows=rows)
+        friction = FRICTION_LAWS.get(tyre.friction.name)
+        wear = WEAR_LAWS.get(tyre.wear.name)
+        self.friction_code = friction.code
+        self.friction_params = friction.pack(tyre.friction.values)
+        self.wear_code = wear.code
+        self.wear_params = wear.pack(tyre.wear.values)
+        FOOTPRINT_MODELS.get(tyre.footprint.name)
+        self._footprints: dict[tuple[float, float, bytes], Footprint] = {}
+
+    @property
+    def rho(self) -> float:
+        """Tread density [kg/m3]."""
+        return self.tyre.values["rho"]
+
+    def vertical_stiffness(self) -> float:
+        """Secant vertical stiffness at the reference load [N/m]."""
+        return vertical_stiffness(self.tyre)
+
+    def rolling_radius(self, fz: float) -> float:
+        """Effective rolling radius [m]: unloaded radius less a third of the deflection."""
+        return self.tyre.values["unloaded_radius"] - fz / self.vertical_stiffness() / 3.0
+
+    def structure(self, fz: float, spin: float) -> Structure:
+        """Ring and plate matrices at load ``fz`` [N] and spin [rad/s]."""
+        return build_structure(self.tyre, fz, spin)
+
+    def footprint(self, fz: float, tilt: float = 0.0,
+                  worn_rows: np.ndarray | None = None) -> Footprint:
+        """Footprint at load ``fz`` [N], ring tilt to the road ``tilt`` [rad] and worn rows."""
+        key = (round(fz, 6), round(tilt, 9),
+               b"" if worn_rows is None else np.round(worn_rows, 12).tobytes())
+        if key not in self._footprints:
+            if len(self._footprints) > 256:
+                self._footprints.clear()
+            self._footprints[key] = solve_footprint(
+                self.tyre, self.grid.y_centres, self.grid.y_widths, fz,
+                self.footprint_tilt(fz, tilt), worn_rows)
+        return self._footprints[key]
+
+    def footprint_tilt(self, fz: float, ring_tilt: float) -> float:
+        """Tilt of the pressure distribution for a ring tilted by ``ring_tilt`` [rad].
+
+        The camber residual stiffness ``K_rc`` and the foundation's own roll stiffness share the
+        tilt in series: a soft local belt flattens against the road.
+        """
+        if ring_tilt == 0.0 or self.tyre.footprint.name != "foundation":
+            return ring_tilt
+        flat = solve_footprint(self.tyre, self.grid.y_centres, self.grid.y_widths, fz, 0.0)
+        modulus = Foundation.modulus(self.tyre, self.tyre.footprint.values, self.grid.y_centres,
+                                     self.grid.y_widths)
+        foundation_roll = roll_stiffness(flat, modulus, self.grid.y_centres, self.grid.y_widths)
+        residual = scaled_elements(self.tyre, fz)["K_rc"]
+        return ring_tilt * residual / (residual + foundation_roll)
+
+    def new_state(self) -> TyreState:
+        """Undeformed, unworn state."""
+        return TyreState.new(self.grid)

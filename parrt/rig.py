@@ -1,0 +1,360 @@
+"""Test rig: the tyre on a flat road under imposed hub motion (seed 002, "testrig" mode).
+
+Three solvers share the kernels of :mod:`parrt.kernels`:
+
+* :func:`simulate` integrates the full tyre (brushes, ring, plate) in time;
+* :func:`steady_state` finds the steady rolling state: the brush layer is marched through the
+  patch with the structure held at its static deflection under the contact forces, iterating
+  (secant on the plate yaw) until structure and contact agree;
+* :func:`step_response` measures relaxation lengths from a step in slip.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from parrt import kernels
+from parrt.inputs import InputError
+from parrt.kernels import (
+    N_STRUCTURE,
+    N_TOTALS,
+    PLATE_X,
+    PLATE_Y,
+    PLATE_YAW,
+    RING_CAMBER,
+    RING_Z,
+    TOTAL_CONTACT,
+    TOTAL_DAMPING_POWER,
+    TOTAL_EXIT_ENERGY,
+    TOTAL_FRICTION_POWER,
+    TOTAL_FX,
+    TOTAL_FY,
+    TOTAL_FZ,
+    TOTAL_INPUT_POWER,
+    TOTAL_MX,
+    TOTAL_MZ,
+    TOTAL_SLIDING,
+    TOTAL_WEAR_MASS,
+)
+from parrt.model import TyreModel, TyreState
+
+STEPS_PER_PITCH = 2  # default time resolution: two steps while a brush moves one pitch
+MAX_STEP = 2e-4  # s: at low speed the structure, not the pitch, limits the step
+
+
+@dataclass(frozen=True)
+class RigCondition:
+    """Imposed operating condition of the rig.
+
+    Parameters
+    ----------
+    speed
+        Hub speed over the road [m/s], >= 0.
+    slip_angle
+        ISO slip angle [rad]: angle from the wheel heading to the hub velocity.
+    slip_ratio
+        Longitudinal slip ``(Omega r_e - V_x) / V_x`` [-], > -1; positive when driving.
+    camber
+        Inclination angle [rad] (ISO, positive rotation about x).
+    fz
+        Vertical load [N], > 0.
+    """
+
+    speed: float
+    slip_angle: float
+    slip_ratio: float
+    camber: float
+    fz: float
+
+    def __post_init__(self) -> None:
+        checks = (
+            ("speed", self.speed >= 0.0, "speed >= 0 m/s"),
+            ("slip_angle", abs(self.slip_angle) < math.pi / 2, "|slip_angle| < pi/2 rad"),
+            ("slip_ratio", self.slip_ratio > -1.0, "slip_ratio > -1"),
+            ("camber", abs(self.camber) < math.radians(30.0), "|camber| < 30 deg"),
+            ("fz", self.fz > 0.0, "Fz > 0 N"),
+        )
+        for name, ok, expected in checks:
+            value = getattr(self, name)
+            if not ok or not math.isfinite(value):
+                raise InputError(f"{name} = {value:g} is out of range", key=name,
+                                 expected=expected)
+
+    @property
+    def hub_velocity(self) -> tuple[float, float]:
+        """Hub velocity over the road in the wheel frame [m/s]."""
+        return (self.speed * math.cos(self.slip_angle), self.speed * math.sin(self.slip_angle))
+
+    def spin(self, rolling_radius: float) -> float:
+        """Wheel spin rate [rad/s] that gives the slip ratio."""
+        return self.hub_velocity[0] * (1.0 + self.slip_ratio) / rolling_radius
+
+
+@dataclass
+class RigRun:
+    """Time history of a rig run.
+
+    Attributes
+    ----------
+    time : numpy.ndarray
+        End time of each step [s].
+    totals : numpy.ndarray
+        Brush-layer totals per step, columns as ``parrt.kernels.TOTAL_*``.
+    structure : numpy.ndarray
+        Ring and plate displacements per step.
+    state : TyreState
+        State at the end.
+    dt : float
+        Step [s].
+    """
+
+    time: np.ndarray
+    totals: np.ndarray
+    structure: np.ndarray
+    state: TyreState
+    dt: float
+
+    def column(self, index: int) -> np.ndarray:
+        """One of the totals over time."""
+        return self.totals[:, index]
+
+
+@dataclass(frozen=True)
+class SteadyResult:
+    """Steady rolling state: forces of the road on the tyre (ISO, contact centre) and powers.
+
+    Attributes
+    ----------
+    fx, fy, mz : float
+        Longitudinal and lateral force [N], aligning moment [N m].
+    friction_power, damping_power, exit_power, input_power : float
+        Frictional power, brush damper power, elastic energy released at the trailing edge per
+        second, and power put in by the motion of the belt over the road [W].
+    wear_rate : float
+        Mass loss rate [kg/s].
+    sliding_fraction : float
+        Share of the brushes in contact that slide [-].
+    plate_yaw : float
+        Yaw of the contact plate relative to the hub [rad].
+    state : TyreState
+        State at the end, for continuation.
+    """
+
+    fx: float
+    fy: float
+    mz: float
+    friction_power: float
+    damping_power: float
+    exit_power: float
+    input_power: float
+    wear_rate: float
+    sliding_fraction: float
+    plate_yaw: float
+    state: TyreState
+
+
+def time_step(model: TyreModel, speed: float, steps_per_pitch: int = STEPS_PER_PITCH) -> float:
+    """Step [s] that moves a brush ``1/steps_per_pitch`` of a pitch, at most ``MAX_STEP``."""
+    if speed <= 0.0:
+        return MAX_STEP / steps_per_pitch
+    return min(model.grid.pitch / (steps_per_pitch * speed), MAX_STEP)
+
+
+def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_steps: int,
+             dt: float, rigid: bool, ring_tilt: float) -> tuple[np.ndarray, np.ndarray]:
+    footprint = model.footprint(condition.fz, condition.camber + ring_tilt)
+    grid = model.grid
+    radius = model.rolling_radius(condition.fz)
+    spin = condition.spin(radius)
+    hub_vx, hub_vy = condition.hub_velocity
+    structure = model.structure(condition.fz, spin)
+    totals = np.zeros((n_steps, N_TOTALS))
+    states = np.zeros((n_steps, N_STRUCTURE))
+    kernels.advance_tyre(
+        n_steps, dt, state.rotation, state.deflection, state.tip_velocity, state.pass_energy,
+        state.in_contact, state.wear_mass, grid.y_centres, footprint.pressure, footprint.x0,
+        footprint.dx, 1.0, footprint.lead, footprint.trail, footprint.length, grid.mass,
+        grid.stiffness, grid.damping, grid.area, grid.width,
+        model.tyre.values["neighbour_coupling"], model.friction_code, model.friction_params,
+        model.wear_code, model.wear_params, model.rho, model.tyre.values["land_ratio"],
+        -footprint.x0, radius, hub_vx, hub_vy, spin, condition.camber + ring_tilt, rigid,
+        state.displacement, state.velocity, state.acceleration, structure.mass,
+        structure.damping, structure.effective_inverse(dt), totals, states)
+    _check_finite(totals, condition)
+    return totals, states
+
+
+def _check_finite(totals: np.ndarray, condition: RigCondition) -> None:
+    bad = ~np.isfinite(totals[:, :TOTAL_WEAR_MASS + 1]).all(axis=1)
+    if bad.any():
+        raise FloatingPointError(
+            f"tyre model blew up at step {int(np.argmax(bad))} under {condition}: "
+            "reduce the time step or check the structural parameters")
+
+
+def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
+             dt: float | None = None, state: TyreState | None = None, rigid: bool = False,
+             chunk: float = 2e-3) -> RigRun:
+    """Integrate the whole tyre in time under constant imposed conditions.
+
+    Parameters
+    ----------
+    model
+        The tyre.
+    condition
+        Imposed hub motion and load.
+    duration
+        Simulated time [s].
+    dt
+        Step [s]; default :func:`time_step`.
+    state
+        Initial state (continued in place); default undeformed, with the structure at its static
+        deflection under the load.
+    rigid
+        Hold the plate fixed to the hub (rigid carcass).
+    chunk
+        The footprint follows the ring's camber every ``chunk`` seconds.
+    """
+    dt = time_step(model, condition.speed) if dt is None else dt
+    if state is None:
+        state = model.new_state()
+        if not rigid:
+            force = np.zeros(N_STRUCTURE)
+            force[RING_Z] = condition.fz
+            state.displacement[:] = model.structure(condition.fz, 0.0).static_deflection(force)
+    n_total = max(int(round(duration / dt)), 1)
+    per_chunk = max(int(round(chunk / dt)), 1)
+    totals, states = [], []
+    done = 0
+    while done < n_total:
+        n = min(per_chunk, n_total - done)
+        ring_tilt = 0.0 if rigid else float(state.displacement[RING_CAMBER])
+        t, s = _advance(model, condition, state, n, dt, rigid, ring_tilt)
+        totals.append(t)
+        states.append(s)
+        done += n
+    time = dt * np.arange(1, n_total + 1)
+    return RigRun(time, np.concatenate(totals), np.concatenate(states), state, dt)
+
+
+def _structure_force(totals: np.ndarray) -> np.ndarray:
+    force = np.zeros(N_STRUCTURE)
+    force[PLATE_X] = totals[TOTAL_FX]
+    force[PLATE_Y] = totals[TOTAL_FY]
+    force[PLATE_YAW] = totals[TOTAL_MZ]
+    force[RING_Z] = totals[TOTAL_FZ]
+    force[RING_CAMBER] = totals[TOTAL_MX]
+    return force
+
+
+def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState | None = None,
+                 rigid: bool = False, dt: float | None = None, passes: float = 1.3,
+                 window_pitches: int = 4, tolerance: float = 1e-7,
+                 max_iterations: int = 12) -> SteadyResult:
+    """Steady rolling forces, powers and wear rate under a constant condition.
+
+    The brush layer is run with the structure frozen at a trial static deflection for
+    ``passes`` patch transits (every brush in the patch then entered under the current
+    deflection), its totals averaged over ``window_pitches`` pitch periods, and the structure set
+    to its static deflection under those forces; the plate yaw, the only structural quantity
+    that changes the slip the brushes see, is iterated by secant steps to ``tolerance`` [rad].
+    """
+    dt = time_step(model, condition.speed) if dt is None else dt
+    state = model.new_state() if state is None else state
+    rolling = max(condition.hub_velocity[0] * (1.0 + condition.slip_ratio), 1e-9)
+    footprint = model.footprint(condition.fz, condition.camber)
+    transit = (footprint.length.max() + 2 * model.grid.pitch) / rolling
+    settle_steps = max(int(math.ceil(passes * transit / dt)), 1)
+    pitch_steps = model.grid.pitch / (rolling * dt)
+    window_steps = max(int(round(window_pitches * pitch_steps)), 1)
+    spin = condition.spin(model.rolling_radius(condition.fz))
+    structure = model.structure(condition.fz, spin)
+
+    def evaluate(displacement: np.ndarray, first: bool) -> tuple[np.ndarray, np.ndarray]:
+        state.displacement[:] = displacement
+        state.velocity[:] = 0.0
+        state.acceleration[:] = 0.0
+        tilt = 0.0 if rigid else float(displacement[RING_CAMBER])
+        steps = settle_steps if first else max(settle_steps, 1)
+        _advance(model, condition, state, steps, dt, True, tilt)
+        totals, _ = _advance(model, condition, state, window_steps, dt, True, tilt)
+        mean = totals.mean(axis=0)
+        return mean, structure.static_deflection(_structure_force(mean))
+
+    displacement = np.array(state.displacement) if not rigid else np.zeros(N_STRUCTURE)
+    mean, target = evaluate(displacement, True)
+    if not rigid:
+        previous_yaw, previous_residual = None, None
+        for _ in range(max_iterations):
+            residual = target[PLATE_YAW] - displacement[PLATE_YAW]
+            if abs(residual) < tolerance:
+                break
+            if previous_residual is None or residual == previous_residual:
+                new_yaw = displacement[PLATE_YAW] + 0.5 * residual
+            else:
+                slope = (residual - previous_residual) / (displacement[PLATE_YAW] - previous_yaw)
+                new_yaw = displacement[PLATE_YAW] - residual / slope
+            previous_yaw, previous_residual = displacement[PLATE_YAW], residual
+            displacement = target.copy()
+            displacement[PLATE_YAW] = new_yaw
+            mean, target = evaluate(displacement, False)
+        state.displacement[:] = target
+    contact = max(mean[TOTAL_CONTACT], 1.0)
+    return SteadyResult(
+        fx=float(mean[TOTAL_FX]), fy=float(mean[TOTAL_FY]), mz=float(mean[TOTAL_MZ]),
+        friction_power=float(mean[TOTAL_FRICTION_POWER]),
+        damping_power=float(mean[TOTAL_DAMPING_POWER]),
+        exit_power=float(mean[TOTAL_EXIT_ENERGY] / dt),
+        input_power=float(mean[TOTAL_INPUT_POWER]),
+        wear_rate=float(mean[TOTAL_WEAR_MASS] / dt),
+        sliding_fraction=float(mean[TOTAL_SLIDING] / contact),
+        plate_yaw=float(state.displacement[PLATE_YAW]),
+        state=state)
+
+
+def relaxation_length(time: np.ndarray, response: np.ndarray, final: float,
+                      speed: float) -> float:
+    """Distance rolled until a step response first reaches 63.2 % of its final value [m]."""
+    if final == 0.0:
+        return float("nan")
+    fraction = response / final
+    above = np.nonzero(fraction >= 1.0 - math.exp(-1.0))[0]
+    if above.size == 0:
+        return float("nan")
+    k = int(above[0])
+    if k == 0:
+        return float(time[0] * speed)
+    f0, f1 = fraction[k - 1], fraction[k]
+    t = time[k - 1] + (time[k] - time[k - 1]) * (1.0 - math.exp(-1.0) - f0) / (f1 - f0)
+    return float(t * speed)
+
+
+def step_response(model: TyreModel, base: RigCondition, stepped: RigCondition, *,
+                  duration: float | None = None, column: int = TOTAL_FY,
+                  dt: float | None = None) -> tuple[float, RigRun, float]:
+    """Relaxation length of a step from ``base`` to ``stepped`` (full dynamic tyre).
+
+    Returns
+    -------
+    (float, RigRun, float)
+        Relaxation length [m], the run, and the steady final value of the chosen total.
+    """
+    dt = time_step(model, base.speed) if dt is None else dt
+    start = steady_state(model, base, dt=dt)
+    final = steady_state(model, stepped, state=start.state.copy(), dt=dt)
+    final_value = {TOTAL_FY: final.fy, TOTAL_FX: final.fx, TOTAL_MZ: final.mz}[column]
+    state = start.state
+    duration = duration if duration is not None else 4.0 / max(base.speed, 1.0)
+    run = simulate(model, stepped, duration, dt=dt, state=state)
+    initial_value = {TOTAL_FY: start.fy, TOTAL_FX: start.fx, TOTAL_MZ: start.mz}[column]
+    response = run.column(column) - initial_value
+    length = relaxation_length(run.time, response, final_value - initial_value, base.speed)
+    return length, run, final_value
+
+
+__all__ = ["RigCondition", "RigRun", "SteadyResult", "relaxation_length", "simulate",
+           "steady_state", "step_response", "time_step", "PLATE_X", "PLATE_Y", "TOTAL_FZ",
+           "TOTAL_MX"]

@@ -1,0 +1,150 @@
+"""Rigid-ring structure (eq. 1 of seed 002): hub, belt ring and contact plate.
+
+The hub's motion is imposed (test rig) or given by the hub history (simulation mode). The ring
+has six degrees of freedom relative to the hub, tied to it by the sidewall springs and dampers
+(``K_s*``, ``R_s*``); the contact plate has three (x, y, yaw, parallel to the road), tied to the
+ring's lowest point by the residual ones (``K_rx``, ``K_rt``). Vertical and camber residual
+elements (``K_rz``, ``K_rc``) act through the footprint. Stiffness and damping are re-evaluated
+for the current load and inflation pressure; the spinning ring adds gyroscopic coupling between
+camber and yaw. Validity is bounded by the first belt bending mode (about 60-80 Hz): above it a
+rigid ring cannot represent the tyre.
+
+Degrees of freedom, in order (:mod:`parrt.kernels`): ring x, y, z, camber (about x), torsion
+(about the spin axis y), yaw (about z), all relative to the hub; plate x, y, yaw in the hub frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from parrt.kernels import (
+    N_STRUCTURE,
+    PLATE_X,
+    PLATE_Y,
+    PLATE_YAW,
+    RING_CAMBER,
+    RING_TORSION,
+    RING_X,
+    RING_Y,
+    RING_YAW,
+    RING_Z,
+)
+from parrt.parameters import TyreParameters
+
+
+@dataclass(frozen=True)
+class Structure:
+    """Mass, damping (with gyroscopic terms) and stiffness matrices of ring and plate."""
+
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+
+    def effective_inverse(self, dt: float) -> np.ndarray:
+        """Inverse of ``K + 2 C/dt + 4 M/dt**2`` for :func:`parrt.kernels.newmark_step`."""
+        return np.linalg.inv(self.stiffness + 2.0 / dt * self.damping
+                             + 4.0 / dt ** 2 * self.mass)
+
+    def static_deflection(self, force: np.ndarray) -> np.ndarray:
+        """Displacements under a constant generalised force."""
+        return np.linalg.solve(self.stiffness, force)
+
+
+def scaled_elements(tyre: TyreParameters, fz: float) -> dict[str, float]:
+    """Sidewall and residual stiffness/damping at load ``fz`` [N] and the tyre's inflation.
+
+    Sidewall elements scale with ``(p/p_ref)**pressure_exponent``; residual ones (longer patch,
+    stiffer local belt) with ``(Fz/Fz_ref)**load_exponent``.
+    """
+    v = tyre.values
+    pressure_factor = (v["inflation_pressure"] / v["reference_pressure"]) ** v["pressure_exponent"]
+    load_ratio = max(fz, 1e-3 * v["reference_load"]) / v["reference_load"]
+    load_factor = load_ratio ** v["load_exponent"]
+    out = {}
+    for name in ("K_sx", "K_sy", "K_sz", "K_sc", "K_st", "K_sw",
+                 "R_sx", "R_sy", "R_sz", "R_sc", "R_st", "R_sw"):
+        out[name] = v[name] * pressure_factor
+    for name in ("K_rx", "K_rt", "K_rc", "R_rx", "R_rt", "R_rc", "R_rz"):
+        out[name] = v[name] * load_factor
+    return out
+
+
+def build_structure(tyre: TyreParameters, fz: float, spin: float) -> Structure:
+    """Structure matrices at load ``fz`` [N] and ring spin rate ``spin`` [rad/s].
+
+    Parameters
+    ----------
+    tyre
+        Tyre parameters.
+    fz
+        Vertical load [N], for the load-dependent elements.
+    spin
+        Ring spin rate [rad/s], for the gyroscopic terms.
+    """
+    v = tyre.values
+    e = scaled_elements(tyre, fz)
+    radius = v["unloaded_radius"]
+    n = N_STRUCTURE
+    mass = np.diag([v["ring_mass"], v["ring_mass"], v["ring_mass"], v["ring_tilt_inertia"],
+                    v["ring_spin_inertia"], v["ring_tilt_inertia"], v["plate_mass"],
+                    v["plate_mass"], v["plate_yaw_inertia"]])
+    stiffness = np.zeros((n, n))
+    damping = np.zeros((n, n))
+    sidewall = ((RING_X, "K_sx", "R_sx"), (RING_Y, "K_sy", "R_sy"), (RING_Z, "K_sz", "R_sz"),
+                (RING_CAMBER, "K_sc", "R_sc"), (RING_TORSION, "K_st", "R_st"),
+                (RING_YAW, "K_sw", "R_sw"))
+    for dof, k_name, r_name in sidewall:
+        stiffness[dof, dof] += e[k_name]
+        damping[dof, dof] += e[r_name]
+    # residual springs from the ring's lowest point (x_r - R theta_y, y_r + R theta_x) to the plate
+    longitudinal = np.zeros(n)
+    longitudinal[[RING_X, RING_TORSION, PLATE_X]] = (-1.0, radius, 1.0)
+    lateral = np.zeros(n)
+    lateral[[RING_Y, RING_CAMBER, PLATE_Y]] = (-1.0, -radius, 1.0)
+    yaw = np.zeros(n)
+    yaw[[RING_YAW, PLATE_YAW]] = (-1.0, 1.0)
+    for vector, k_name, r_name in ((longitudinal, "K_rx", "R_rx"), (lateral, "K_rx", "R_rx"),
+                                   (yaw, "K_rt", "R_rt")):
+        stiffness += e[k_name] * np.outer(vector, vector)
+        damping += e[r_name] * np.outer(vector, vector)
+    # residual vertical and camber damping act between ring and road (through the footprint)
+    damping[RING_Z, RING_Z] += e["R_rz"]
+    damping[RING_CAMBER, RING_CAMBER] += e["R_rc"]
+    # gyroscopic coupling of the spinning ring: M_x = -I_s Omega psi_dot, M_z = I_s Omega phi_dot
+    gyro = v["ring_spin_inertia"] * spin
+    damping[RING_CAMBER, RING_YAW] += gyro
+    damping[RING_YAW, RING_CAMBER] -= gyro
+    return Structure(mass, damping, stiffness)
+
+
+def lateral_stiffness(tyre: TyreParameters, fz: float) -> float:
+    """Static lateral stiffness of the carcass at the contact: sidewall and residual in series
+    with the ring's camber rotation [N/m]."""
+    structure = build_structure(tyre, fz, 0.0)
+    force = np.zeros(N_STRUCTURE)
+    force[PLATE_Y] = 1.0
+    return 1.0 / structure.static_deflection(force)[PLATE_Y]
+
+
+def longitudinal_stiffness(tyre: TyreParameters, fz: float) -> float:
+    """Static longitudinal stiffness of the carcass at the contact, rim held [N/m]."""
+    structure = build_structure(tyre, fz, 0.0)
+    force = np.zeros(N_STRUCTURE)
+    force[PLATE_X] = 1.0
+    return 1.0 / structure.static_deflection(force)[PLATE_X]
+
+
+def yaw_stiffness(tyre: TyreParameters, fz: float) -> float:
+    """Static yaw stiffness of the plate relative to the hub [N m/rad]."""
+    structure = build_structure(tyre, fz, 0.0)
+    force = np.zeros(N_STRUCTURE)
+    force[PLATE_YAW] = 1.0
+    return 1.0 / structure.static_deflection(force)[PLATE_YAW]
+
+
+def vertical_stiffness(tyre: TyreParameters) -> float:
+    """Secant vertical stiffness at the reference load: sidewall and footprint in series [N/m]."""
+    e = scaled_elements(tyre, tyre.values["reference_load"])
+    return 1.0 / (1.0 / e["K_sz"] + 1.0 / tyre.values["K_rz"])

@@ -1,0 +1,1 @@
+"""Scenarios: the scenario schema and loader, the end-to-end pipeline and the command line."""

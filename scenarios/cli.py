@@ -1,0 +1,56 @@
+"""The ``parrt`` command line.
+
+Input errors (:class:`parrt.inputs.InputError`) end with a one-line message on stderr and exit
+code 2; numerical blow-ups with exit code 3. Sub-commands live in their own modules and register
+themselves on :data:`app`.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from parrt.inputs import InputError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="parrt: rigid-ring brush tyre model for tyre wear prediction.")
+
+# modules that add commands to ``app`` when imported
+COMMAND_MODULES = ("scenarios.testrig_command",)
+
+
+def _load_commands() -> None:
+    import importlib
+
+    for name in COMMAND_MODULES:
+        importlib.import_module(name)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the console script."""
+    _load_commands()
+    try:
+        app(args=argv, standalone_mode=False)
+    except InputError as exc:
+        typer.echo(f"error: {exc}", err=True)
+        return 2
+    except FloatingPointError as exc:
+        typer.echo(f"numerical failure: {exc}", err=True)
+        return 3
+    except typer.Exit as exc:
+        return int(exc.exit_code or 0)
+    except Exception as exc:  # click usage errors carry their own exit code
+        import click
+
+        if isinstance(exc, click.ClickException):
+            exc.show()
+            return exc.exit_code
+        if isinstance(exc, click.exceptions.Abort):
+            return 1
+        raise
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Tracks: sections (straight, curve, double lane change) to a path and speed targets."""

@@ -1,0 +1,1 @@
+"""Vehicle: a 14-DOF car with a driver, producing hub-force histories."""

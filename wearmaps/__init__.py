@@ -1,0 +1,1 @@
+"""Wear maps: worn profiles, depth rates, route extrapolation and sensitivity tables."""
