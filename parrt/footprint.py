@@ -8,6 +8,7 @@ whose integral is the normal load.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -148,26 +149,88 @@ def crown_gap(x: np.ndarray, y: np.ndarray, radius: float, crown_radius: float, 
     return gap
 
 
-def beam_kernel(beta: float, dx: float) -> np.ndarray:
-    """Reaction of an elastic foundation under a belt beam loaded at a point, sampled at dx.
+def belt_row_loads(row_approach: np.ndarray, radius: float, modulus: float, beta: float
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Contact of a belt beam on an elastic foundation pressed onto a flat road, per row.
 
-    ``G(x) = beta/2 exp(-beta|x|) (cos beta|x| + sin beta|x|)``, integral 1 (Hetenyi).
+    Inside the contact the belt follows the road, so its deflection is the crown's approach
+    ``d - x**2/(2R)`` and the foundation reacts ``modulus`` times it; outside, the belt's
+    deflection decays as ``exp(-beta u)(A cos beta u + B sin beta u)``. Continuity of
+    deflection, slope and moment at the edge gives the contact half-length
+    ``c = sqrt(2 R d) - 1/beta`` and a concentrated edge load equal to what the foundation carries
+    outside (Hetenyi, beams on elastic foundation).
+
+    Parameters
+    ----------
+    row_approach
+        Approach of each row's crown line into the road [m] (<= 0: no contact).
+    radius
+        Circumferential radius of the crown [m].
+    modulus
+        Foundation modulus [Pa/m].
+    beta
+        Inverse bending length ``(k W / (4 EJ))**0.25`` [1/m].
+
+    Returns
+    -------
+    (half_length, edge_load, total_load)
+        Contact half-length [m], load per unit width at each edge [N/m] and total load per unit
+        width [N/m] of each row.
     """
-    n = int(np.ceil(6.0 / (beta * dx)))
-    s = np.abs(dx * np.arange(-n, n + 1))
-    kernel = 0.5 * beta * np.exp(-beta * s) * (np.cos(beta * s) + np.sin(beta * s))
-    return kernel / (np.sum(kernel) * dx)
+    d = np.clip(row_approach, 0.0, None)
+    half = np.clip(np.sqrt(2.0 * radius * d) - 1.0 / beta, 0.0, None)
+    edge_deflection = np.where(half > 0.0, d - half ** 2 / (2.0 * radius), d)
+    moment_term = np.where(half > 0.0, 1.0 / (2.0 * beta ** 2 * radius), d)
+    edge_load = modulus * (edge_deflection + moment_term) / (2.0 * beta)
+    edge_load = np.where(d > 0.0, edge_load, 0.0)
+    inside = modulus * 2.0 * (d * half - half ** 3 / (6.0 * radius))
+    return half, edge_load, inside + 2.0 * edge_load
+
+
+@functools.lru_cache(maxsize=64)
+def _modulus(core: tuple[float, ...], inflation_exponent: float, y_centres: tuple[float, ...],
+             y_widths: tuple[float, ...]) -> float:
+    K_rz, reference_load, radius, crown_radius, EJ, tread_width, pressure, reference = core
+    centres = np.array(y_centres)
+    widths = np.array(y_widths)
+    approach = reference_load / K_rz
+    rows = approach - centres ** 2 / (2.0 * crown_radius)
+
+    def excess(log_modulus: float) -> float:
+        modulus = np.exp(log_modulus)
+        beta = (modulus * tread_width / (4.0 * EJ)) ** 0.25
+        _, _, load = belt_row_loads(rows, radius, modulus, beta)
+        return float(np.sum(load * widths)) - reference_load
+
+    log_modulus = brentq(excess, np.log(1e3), np.log(1e13), xtol=1e-12)
+    return float(np.exp(log_modulus)) * (pressure / reference) ** inflation_exponent
+
+
+def taper(pressure: np.ndarray, half_width: float, dx: float) -> np.ndarray:
+    """Spread each row's pressure with a triangle of the given half-width [m] (load kept).
+
+    The tread layer spreads the belt's contact pressure over about its own thickness, so the
+    pressure falls to zero continuously at the patch edges and the brushes leaving it slide back.
+    """
+    n = max(int(round(half_width / dx)), 1)
+    kernel = 1.0 - np.abs(np.arange(-n, n + 1)) / (n + 1)
+    kernel /= kernel.sum()
+    out = np.empty_like(pressure)
+    for j in range(pressure.shape[1]):
+        out[:, j] = np.convolve(pressure[:, j], kernel, mode="same")
+    return out
 
 
 @FOOTPRINT_MODELS.register("foundation")
 class Foundation(Law):
     """Elastic foundation under the crown with the belt as an equivalent beam (EJ).
 
-    The local penetration of the crown (circumferential and transverse curvature, camber tilt
-    and the current worn profile) loads a Winkler foundation whose modulus makes the footprint's
+    The local approach of the crown (circumferential and transverse curvature, camber tilt and
+    the current worn profile) loads a Winkler foundation whose modulus makes the footprint's
     secant stiffness at the reference load equal ``K_rz`` and scales with inflation pressure;
-    the belt beam then spreads the load along the patch (beam-on-foundation reaction kernel);
-    the approach is solved so the pressure integrates to Fz.
+    the belt beam shortens the contact and moves load to its leading and trailing edges; the
+    tread layer spreads it over its depth; the approach is solved so the pressure integrates to
+    Fz.
     """
 
     source = PAPER_002 + " (K_rz, EJ of Table 1); Hetenyi, Beams on elastic foundation"
@@ -178,47 +241,59 @@ class Foundation(Law):
     )
 
     @staticmethod
+    def _total(tyre: TyreParameters, modulus: float, approach: float, y_centres: np.ndarray,
+               y_widths: np.ndarray, tilt: float, worn_rows: np.ndarray | None) -> float:
+        v = tyre.values
+        beta = (modulus * v["tread_width"] / (4.0 * v["EJ"])) ** 0.25
+        rows = approach - crown_gap(np.zeros(1), y_centres, v["unloaded_radius"],
+                                    v["crown_radius"], tilt, worn_rows)[0]
+        _, _, load = belt_row_loads(rows, v["unloaded_radius"], modulus, beta)
+        return float(np.sum(load * y_widths))
+
+    @staticmethod
     def modulus(tyre: TyreParameters, values: Mapping[str, float], y_centres: np.ndarray,
                 y_widths: np.ndarray) -> float:
-        """Foundation modulus [Pa/m] at the tyre's inflation pressure."""
+        """Foundation modulus [Pa/m]: secant ``K_rz`` at the reference load, then inflation."""
         v = tyre.values
-        reference_load = v["reference_load"]
-        approach = reference_load / v["K_rz"]
-        half = np.sqrt(2.0 * v["unloaded_radius"] * approach) * 1.2 + 0.01
-        x = _grid(half)
-        gap = crown_gap(x, y_centres, v["unloaded_radius"], v["crown_radius"], 0.0, None)
-        volume = np.sum(np.clip(approach - gap, 0.0, None) * y_widths[None, :]) * GRID_STEP
-        pressure_ratio = v["inflation_pressure"] / v["reference_pressure"]
-        return reference_load / volume * pressure_ratio ** values["inflation_exponent"]
+        keys = ("K_rz", "reference_load", "unloaded_radius", "crown_radius", "EJ",
+                "tread_width", "inflation_pressure", "reference_pressure")
+        return _modulus(tuple(v[k] for k in keys), values["inflation_exponent"],
+                        tuple(y_centres), tuple(y_widths))
 
     @staticmethod
     def solve(tyre, values, y_centres, y_widths, fz, tilt, worn_rows, text):
         v = tyre.values
-        k_f = Foundation.modulus(tyre, values, y_centres, y_widths)
+        modulus = Foundation.modulus(tyre, values, y_centres, y_widths)
         radius = v["unloaded_radius"]
-        beta = (k_f * v["tread_width"] / (4.0 * v["EJ"])) ** 0.25
-        worst = fz / (k_f * v["tread_width"] * 0.01) + abs(np.tan(tilt)) * v["tread_width"]
-        half = np.sqrt(2.0 * radius * max(worst, 1e-4)) + 6.0 / beta
-        x = _grid(min(half, 0.9 * radius))
-        gap = crown_gap(x, y_centres, radius, v["crown_radius"], tilt, worn_rows)
-
-        def excess(approach: float) -> float:
-            return k_f * np.sum(np.clip(approach - gap, 0.0, None) * y_widths) * GRID_STEP - fz
-
+        beta = (modulus * v["tread_width"] / (4.0 * v["EJ"])) ** 0.25
+        gap = crown_gap(np.zeros(1), y_centres, radius, v["crown_radius"], tilt, worn_rows)[0]
         low = float(np.min(gap))
         high = low + 1e-3
-        while excess(high) < 0.0:
+        while Foundation._total(tyre, modulus, high, y_centres, y_widths, tilt,
+                                worn_rows) < fz:
             high = low + 2.0 * (high - low)
             if high - low > 0.5 * radius:
                 raise InputError(f"the footprint cannot carry Fz = {fz:g} N",
                                  key="footprint", expected="a load the crown can carry")
-        approach = brentq(excess, low, high, xtol=1e-12)
-        local = k_f * np.clip(approach - gap, 0.0, None)
-        kernel = beam_kernel(beta, GRID_STEP)
-        spread = np.empty_like(local)
-        for j in range(local.shape[1]):
-            spread[:, j] = np.convolve(local[:, j], kernel, mode="same") * GRID_STEP
-        return _finish(x, np.clip(spread, 0.0, None), y_widths, fz, approach)
+        approach = brentq(lambda a: Foundation._total(tyre, modulus, a, y_centres, y_widths,
+                                                      tilt, worn_rows) - fz,
+                          low, high, xtol=1e-13)
+        rows = approach - gap
+        half, edge_load, _ = belt_row_loads(rows, radius, modulus, beta)
+        x = _grid(float(np.max(half)) + v["tread_depth"] + 3.0 * GRID_STEP)
+        inside = np.abs(x)[:, None] < half[None, :]
+        pressure = np.where(inside, modulus * (rows[None, :] - x[:, None] ** 2 / (2 * radius)),
+                            0.0)
+        # the belt's edge loads, spread over the tread depth just inside each edge (at least
+        # one grid step, so a row in point contact still carries its load)
+        band = np.clip(np.minimum(v["tread_depth"], half), GRID_STEP, None)
+        in_band = (np.abs(x)[:, None] <= np.maximum(half, 0.5 * GRID_STEP)[None, :]) & (
+            np.abs(x)[:, None] > (half - band)[None, :])
+        counts = np.maximum(in_band.sum(axis=0), 1)
+        pressure = pressure + in_band * (2.0 * edge_load / (counts * GRID_STEP))[None, :]
+        pressure = np.where(rows[None, :] > 0.0, pressure, 0.0)
+        pressure = taper(pressure, v["tread_depth"], GRID_STEP)
+        return _finish(x, np.clip(pressure, 0.0, None), y_widths, fz, approach)
 
 
 @FOOTPRINT_MODELS.register("external")

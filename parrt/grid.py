@@ -74,7 +74,8 @@ def brush_properties(E_prime: float, tan_delta: float, rho: float, frequency: fl
 
     The tread element is an incompressible block (shear modulus ``E'/3``) in shear with the
     bending of a block of length ``block_length`` in series; damping is the loss factor at the
-    linearisation frequency, ``c = k tan(delta) / (2 pi f)``.
+    linearisation frequency, ``c = k tan(delta) / (2 pi f)``; the mass is the block's modal mass
+    at the tip, a third of its mass.
 
     Parameters
     ----------
@@ -98,7 +99,9 @@ def brush_properties(E_prime: float, tan_delta: float, rho: float, frequency: fl
     bending_ratio = 4.0 / 3.0 * (height / block_length) ** 2
     stiffness = shear_modulus * area / height / (1.0 + bending_ratio)
     damping = stiffness * tan_delta / (2.0 * np.pi * frequency)
-    mass = rho * area * height
+    # a block in shear moves linearly from base to tip: its kinetic energy is that of a third
+    # of its mass at the tip velocity
+    mass = rho * area * height / 3.0
     return mass, stiffness, damping
 
 

@@ -20,12 +20,27 @@ _PRESSURE_FLOOR = 1.0  # Pa: keeps Savkoor's (p/p0)**-k finite at the very edge 
 TOTAL_FX, TOTAL_FY, TOTAL_MZ, TOTAL_FZ, TOTAL_MX = 0, 1, 2, 3, 4
 TOTAL_FRICTION_POWER, TOTAL_DAMPING_POWER, TOTAL_EXIT_ENERGY = 5, 6, 7
 TOTAL_WEAR_MASS, TOTAL_SLIDING, TOTAL_CONTACT, TOTAL_INPUT_POWER = 8, 9, 10, 11
-N_TOTALS = 12
+TOTAL_NUMERICAL_POWER = 12
+N_TOTALS = 13
 
 
 @njit(cache=True)
-def friction_coefficient(code, params, pressure, speed):
-    """Sliding friction coefficient and its derivative in speed.
+def pressure_factor(code, params, pressure):
+    """The pressure-dependent factor of a friction law (computed once per brush and step).
+
+    Savkoor: ``(p/p_0)**-k_p``; Huemer: its numerator ``alpha p**(n-1) + beta`` (p in N/mm2);
+    Coulomb and none: 1.
+    """
+    if code == 1:
+        return (max(pressure, _PRESSURE_FLOOR) / params[4]) ** (-params[5])
+    if code == 2:
+        return params[5] * (max(pressure, _PRESSURE_FLOOR) * 1e-6) ** (params[3] - 1.0) + params[6]
+    return 1.0
+
+
+@njit(cache=True)
+def speed_coefficient(code, params, factor, speed):
+    """Sliding friction coefficient and its derivative in speed, given the pressure factor.
 
     Parameters
     ----------
@@ -33,8 +48,8 @@ def friction_coefficient(code, params, pressure, speed):
         Friction law (0 none, 1 savkoor, 2 huemer, 3 coulomb).
     params : float64[:]
         Law parameters as packed by :meth:`parrt.laws.Law.pack` [SI; Huemer in paper units].
-    pressure : float
-        Local contact pressure on the rubber [Pa].
+    factor : float
+        :func:`pressure_factor` at the brush's pressure.
     speed : float
         Sliding speed, > 0 [m/s].
 
@@ -44,49 +59,74 @@ def friction_coefficient(code, params, pressure, speed):
         ``mu_d`` [-] and ``d mu_d / d speed`` [s/m].
     """
     if code == 1:
-        p = max(pressure, _PRESSURE_FLOOR)
-        scale = (p / params[4]) ** (-params[5])
         h2 = params[3] * params[3]
         log_ratio = np.log(speed / params[2]) / LN10
         bell = np.exp(-h2 * log_ratio * log_ratio)
         span = params[1] - params[0]
-        mu = scale * (params[0] + span * bell)
-        dmu = scale * span * bell * (-2.0 * h2 * log_ratio) / (speed * LN10)
+        mu = factor * (params[0] + span * bell)
+        dmu = factor * span * bell * (-2.0 * h2 * log_ratio) / (speed * LN10)
         return mu, dmu
     if code == 2:
-        p_paper = max(pressure, _PRESSURE_FLOOR) * 1e-6
         v_paper = speed * 1e3
-        a, b, c, n, m, alpha, beta = (params[0], params[1], params[2], params[3], params[4],
-                                      params[5], params[6])
-        numerator = alpha * p_paper ** (n - 1.0) + beta
+        b, c, m = params[1], params[2], params[4]
         t1 = v_paper ** (-1.0 / m)
         t2 = t1 * t1
-        denominator = a + b * t1 + c * t2
+        denominator = params[0] + b * t1 + c * t2
         d_den = -(b * t1 + 2.0 * c * t2) / (m * v_paper)
-        return numerator / denominator, -numerator * d_den / (denominator * denominator) * 1e3
+        return factor / denominator, -factor * d_den / (denominator * denominator) * 1e3
     if code == 3:
         return params[1], 0.0
     return 0.0, 0.0
 
 
 @njit(cache=True)
-def static_friction(code, params, pressure):
-    """Static friction coefficient ``mu_s(p)``: the limit of ``mu_d`` at vanishing speed [-]."""
+def friction_coefficient(code, params, pressure, speed):
+    """Sliding friction coefficient ``mu_d(p, v)`` and its derivative in speed.
+
+    Parameters
+    ----------
+    code : int
+        Friction law (0 none, 1 savkoor, 2 huemer, 3 coulomb).
+    params : float64[:]
+        Packed law parameters.
+    pressure : float
+        Local contact pressure on the rubber [Pa].
+    speed : float
+        Sliding speed, > 0 [m/s].
+    """
+    return speed_coefficient(code, params, pressure_factor(code, params, pressure), speed)
+
+
+@njit(cache=True)
+def static_coefficient(code, params, factor):
+    """Static friction coefficient given the pressure factor: ``mu_d`` at ``v -> 0+``."""
     if code == 1:
-        p = max(pressure, _PRESSURE_FLOOR)
-        return (p / params[4]) ** (-params[5]) * params[0]
+        return factor * params[0]
     if code == 3:
         return params[0]
     return 0.0
 
 
 @njit(cache=True)
-def sliding_speed(code, params, pressure, normal_force, admittance, drive):
+def static_friction(code, params, pressure):
+    """Static friction coefficient ``mu_s(p)``: the limit of ``mu_d`` at vanishing speed [-]."""
+    return static_coefficient(code, params, pressure_factor(code, params, pressure))
+
+
+@njit(cache=True)
+def sliding_speed(code, params, factor, normal_force, admittance, drive):
     """Solve ``admittance * s + mu_d(p, s) * normal_force = drive`` for the sliding speed s.
 
-    Safeguarded Newton on the bracket ``(0, drive/admittance]``, which always holds a root when
-    the brush slides (``drive`` exceeds the static limit). The iteration is deterministic so the
-    numpy twin finds the same root.
+    Newton in ``z = ln s`` (rubber friction laws are smooth in the logarithm of speed) from the
+    speed the static coefficient alone would give, kept by bisection inside the bracket
+    ``(s_hi e^-60, s_hi]`` with ``s_hi = drive/admittance``, which holds a root whenever the
+    brush slides (``drive`` exceeds the static limit). Deterministic, so the numpy twin finds
+    the same root.
+
+    Parameters
+    ----------
+    factor : float
+        :func:`pressure_factor` at the brush's pressure.
 
     Returns
     -------
@@ -94,26 +134,30 @@ def sliding_speed(code, params, pressure, normal_force, admittance, drive):
         Sliding speed [m/s].
     """
     if code == 3 or code == 0:
-        mu, _ = friction_coefficient(code, params, pressure, 1.0)
+        mu, _ = speed_coefficient(code, params, factor, 1.0)
         return max((drive - mu * normal_force) / admittance, 0.0)
-    lo = 0.0
-    hi = drive / admittance
-    s = 0.5 * hi
+    hi = np.log(drive / admittance)
+    lo = hi - 60.0
+    z = hi - 1.0
+    start = drive - static_coefficient(code, params, factor) * normal_force
+    if start > 0.0:
+        z = min(max(np.log(start / admittance), lo + 1.0), hi)
     for _ in range(100):
-        mu, dmu = friction_coefficient(code, params, pressure, s)
+        s = np.exp(z)
+        mu, dmu = speed_coefficient(code, params, factor, s)
         g = admittance * s + mu * normal_force - drive
         if g > 0.0:
-            hi = s
+            hi = z
         else:
-            lo = s
-        slope = admittance + dmu * normal_force
-        s_new = s - g / slope if slope > 0.0 else -1.0
-        if not (lo < s_new < hi):
-            s_new = 0.5 * (lo + hi)
-        if abs(s_new - s) <= 1e-15 * (drive / admittance):
-            return s_new
-        s = s_new
-    return s
+            lo = z
+        slope = (admittance + dmu * normal_force) * s
+        z_new = z - g / slope if slope > 0.0 else lo - 1.0
+        if not (lo < z_new < hi):
+            z_new = 0.5 * (lo + hi)
+        if abs(z_new - z) <= 1e-10:
+            return np.exp(z_new)
+        z = z_new
+    return np.exp(z)
 
 
 @njit(cache=True)
@@ -158,36 +202,46 @@ def wear_mass_increment(code, params, friction_power, normal_force, area, width,
     return 0.0
 
 
+# layout of the per-brush kinematic state (last axis of ``kinematics``)
+UX, UY, VX, VY = 0, 1, 2, 3
+N_KINEMATICS = 4
+# contact flags
+OUT, IN = 0, 1
+
+
 @njit(cache=True)
-def brush_layer_step(deflection, tip_velocity, pass_energy, in_contact, wear_mass,
-                     theta_index, x_position, y_position, pressure_grid, grid_x0, grid_dx,
-                     pressure_scale, lead_edge, trail_edge, contact_length,
-                     mass, stiffness, damping, area, width, coupling,
-                     slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
-                     friction_code, friction_params, wear_code, wear_params, rho,
-                     land_ratio, brush_force, brush_power):
+def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
+                     y_position, pressure_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                     trail_edge, contact_length, mass, stiffness, damping, area, width, coupling,
+                     slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt, friction_code,
+                     friction_params, wear_code, wear_params, rho, land_ratio, old, slot,
+                     totals):
     """Advance every brush in the patch window by one step and sum the contact forces.
 
-    Stick/slip is a return mapping on the friction disc: backward Euler on the tip's momentum
-    with the tip stuck gives the force needed to stick; when it exceeds ``mu_s F_n`` the brush
-    slides with ``mu_d(p, s) F_n`` opposite the sliding velocity, the speed ``s`` solving the
-    same implicit update. Neighbour coupling is implicit in the brush's own deflection and
-    explicit (previous step, Jacobi) in its neighbours'. A brush entering the patch starts
-    undeformed with its tip moving with its base, and is advanced only for the part of the step
-    it spent in contact; a brush leaving releases its elastic energy and starts anew.
+    Each brush tip (modal mass, shear spring and damper to its base, springs to its neighbours)
+    is integrated by backward Euler, L-stable for these stiff, light, nearly critically damped
+    elements; it dissipates ``K|du|^2/2 + m|dv|^2/2`` per step, first order in the step and
+    reported as numerical power so the energy balance closes. Stick/slip is a return mapping on the friction disc: with the tip stuck the
+    implicit update gives the force needed to stick; when that exceeds ``mu_s F_n`` the brush
+    slides with ``mu_d(p, s) F_n`` opposite the sliding velocity, the speed ``s`` solving the same
+    implicit update (:func:`sliding_speed`). Neighbour coupling is implicit in the brush's own
+    deflection and explicit (Jacobi, start of step) in its neighbours'. A brush entering the
+    patch starts undeformed with its tip moving with its base and is advanced only for the part
+    of the step since it crossed the edge; a brush leaving releases its elastic and vibration
+    energy (dissipated by its damper after exit) and starts anew.
 
     Parameters
     ----------
-    deflection, tip_velocity : float64[n_theta, n_y, 2]
-        Tip displacement relative to its base [m] and tip velocity over the road [m/s]; updated.
+    kinematics : float64[n_theta, n_y, N_KINEMATICS]
+        Tip displacement relative to the base [m] and tip velocity over the road [m/s]; updated.
+    flags : int8[n_theta, n_y]
+        OUT or IN the patch; updated.
     pass_energy, wear_mass : float64[n_theta, n_y]
         Frictional energy of the current pass [J] and accumulated lost mass [kg]; updated.
-    in_contact : bool[n_theta, n_y]
-        Whether each brush was in the patch at the previous step; updated.
     theta_index : int64[n_w]
         Circumferential indices of the brushes in the window around the patch.
     x_position : float64[n_w]
-        Their longitudinal positions in the patch at the end of the step [m].
+        Their positions along the patch at the end of the step [m].
     y_position : float64[n_y]
         Lateral positions of the rows [m].
     pressure_grid : float64[n_x, n_y]
@@ -199,16 +253,16 @@ def brush_layer_step(deflection, tip_velocity, pass_energy, in_contact, wear_mas
     lead_edge, trail_edge, contact_length : float64[n_y]
         Front and rear ends and length of each row's contact [m].
     mass, stiffness, damping, area, width : float64[n_y]
-        Per-row brush mass [kg], shear stiffness [N/m], damping [N s/m], rubber area [m2] and
-        rubber width [m].
+        Per-row brush modal mass [kg], shear stiffness [N/m], damping [N s/m], rubber area [m2]
+        and rubber width [m].
     coupling : float
         Neighbour stiffness as a fraction of the brush stiffness [-].
     slip_x, slip_y : float
-        Velocity of the contact centre's belt material over the road [m/s].
+        Velocity of the belt material at the contact centre over the road [m/s].
     yaw_rate : float
         Yaw rate of the belt in the patch (plate yaw rate plus camber spin) [rad/s].
     rolling_speed : float
-        Speed of the belt through the patch (positive forward rolling) [m/s].
+        Speed of the belt through the patch (positive rolling forward) [m/s].
     travel_speed : float
         Speed of the patch over the road [m/s].
     dt : float
@@ -216,108 +270,118 @@ def brush_layer_step(deflection, tip_velocity, pass_energy, in_contact, wear_mas
     friction_code, wear_code : int
         Law codes; ``friction_params``, ``wear_params`` their packed parameters.
     rho, land_ratio : float
-        Tread density [kg/m3]; rubber fraction of the nominal area [-].
-    brush_force : float64[n_w, n_y, 2]
-        Out: force of the road on each brush [N].
-    brush_power : float64[n_w, n_y]
-        Out: frictional power of each brush [W].
-
-    Returns
-    -------
-    float64[N_TOTALS]
-        Fx, Fy, Mz, Fz, Mx (about the contact centre), frictional power, damping power,
-        elastic energy released at exit, wear mass of the step, sliding and contact counts,
-        and the power the belt's motion puts into the brushes.
+        Tread density [kg/m3]; rubber share of the nominal area [-].
+    old : float64[n_w, n_y, 2]
+        Work array (start-of-step deflections of the window).
+    slot : int64[n_theta]
+        Work array, all -1 on entry and on return.
+    totals : float64[N_TOTALS]
+        Out: Fx, Fy, Mz, Fz, Mx about the contact centre [N, N m], frictional power, damping
+        power [W], energy released at exit [J], wear mass of the step [kg], sliding and contact
+        counts, and the power the belt's motion puts into the brushes [W].
     """
-    totals = np.zeros(N_TOTALS)
-    n_theta = deflection.shape[0]
-    n_y = deflection.shape[1]
+    n_theta = kinematics.shape[0]
+    n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
     n_x = pressure_grid.shape[0]
-    # Jacobi copy of the window's deflections, so neighbour coupling is independent of order
-    old = np.zeros((n_w, n_y, 2))
-    slot = np.full(n_theta, -1, dtype=np.int64)
-    for w in range(n_w):
-        i = theta_index[w]
-        slot[i] = w
-        for j in range(n_y):
-            old[w, j, 0] = deflection[i, j, 0]
-            old[w, j, 1] = deflection[i, j, 1]
+    coupled = coupling > 0.0
+    if coupled:
+        for w in range(n_w):
+            i = theta_index[w]
+            slot[i] = w
+            for j in range(n_y):
+                old[w, j, 0] = kinematics[i, j, UX]
+                old[w, j, 1] = kinematics[i, j, UY]
+    fx = 0.0
+    fy = 0.0
+    mz = 0.0
+    fz = 0.0
+    mx = 0.0
+    friction_power = 0.0
+    damping_power = 0.0
+    exit_energy = 0.0
+    lost = 0.0
+    sliding = 0.0
+    contact = 0.0
+    input_power = 0.0
+    numerical = 0.0
     for w in range(n_w):
         i = theta_index[w]
         x = x_position[w]
         position = (x - grid_x0) / grid_dx
         k_low = int(np.floor(position))
         frac = position - k_low
+        inside = 0 <= k_low < n_x - 1
         for j in range(n_y):
-            brush_force[w, j, 0] = 0.0
-            brush_force[w, j, 1] = 0.0
-            brush_power[w, j] = 0.0
             nominal = 0.0
-            if 0 <= k_low < n_x - 1:
+            if inside:
                 nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
                                             + frac * pressure_grid[k_low + 1, j])
-            normal_force = nominal * area[j] / land_ratio
-            k = stiffness[j]
-            if normal_force <= 0.0:
-                if in_contact[i, j]:
-                    ux = deflection[i, j, 0]
-                    uy = deflection[i, j, 1]
-                    totals[TOTAL_EXIT_ENERGY] += 0.5 * k * (ux * ux + uy * uy)
-                    deflection[i, j, 0] = 0.0
-                    deflection[i, j, 1] = 0.0
-                    tip_velocity[i, j, 0] = 0.0
-                    tip_velocity[i, j, 1] = 0.0
-                    pass_energy[i, j] = 0.0
-                    in_contact[i, j] = False
-                continue
             y = y_position[j]
             base_x = slip_x - yaw_rate * y
             base_y = slip_y + yaw_rate * x
+            k = stiffness[j]
+            flag = flags[i, j]
+            if nominal <= 0.0:
+                if flag != OUT:
+                    # the released tip rings down on its own damper after exit
+                    ux = kinematics[i, j, UX]
+                    uy = kinematics[i, j, UY]
+                    rx = kinematics[i, j, VX] - base_x
+                    ry = kinematics[i, j, VY] - base_y
+                    exit_energy += 0.5 * k * (ux * ux + uy * uy) + 0.5 * mass[j] * (
+                        rx * rx + ry * ry)
+                    for q in range(N_KINEMATICS):
+                        kinematics[i, j, q] = 0.0
+                    pass_energy[i, j] = 0.0
+                    flags[i, j] = OUT
+                continue
+            normal_force = nominal * area[j] / land_ratio
             k_n = coupling * k
             sum_x = 0.0
             sum_y = 0.0
             n_neighbours = 0
-            for step in (-1, 1):
-                jj = j + step
-                if 0 <= jj < n_y:
+            if coupled:
+                n_neighbours = 2
+                if j > 0:
                     n_neighbours += 1
-                    sum_x += old[w, jj, 0]
-                    sum_y += old[w, jj, 1]
-                ii = (i + step) % n_theta
-                n_neighbours += 1
-                ww = slot[ii]
-                if ww >= 0:
-                    sum_x += old[ww, j, 0]
-                    sum_y += old[ww, j, 1]
+                    sum_x += old[w, j - 1, 0]
+                    sum_y += old[w, j - 1, 1]
+                if j < n_y - 1:
+                    n_neighbours += 1
+                    sum_x += old[w, j + 1, 0]
+                    sum_y += old[w, j + 1, 1]
+                for ii in ((i + n_theta - 1) % n_theta, (i + 1) % n_theta):
+                    ww = slot[ii]
+                    if ww >= 0:
+                        sum_x += old[ww, j, 0]
+                        sum_y += old[ww, j, 1]
             k_total = k + n_neighbours * k_n
-            if in_contact[i, j]:
-                h = dt
-                u_x = deflection[i, j, 0]
-                u_y = deflection[i, j, 1]
-                v_x = tip_velocity[i, j, 0]
-                v_y = tip_velocity[i, j, 1]
-            else:
-                # entered during this step: only the time since the edge counts
-                h = dt
+            u_x = kinematics[i, j, UX]
+            u_y = kinematics[i, j, UY]
+            v_x = kinematics[i, j, VX]
+            v_y = kinematics[i, j, VY]
+            h = dt
+            if flag == OUT:
+                # entered during this step: only the time since it crossed the edge counts
                 if rolling_speed > 0.0:
                     h = min(dt, max((lead_edge[j] - x) / rolling_speed, 0.0))
                 elif rolling_speed < 0.0:
                     h = min(dt, max((trail_edge[j] - x) / rolling_speed, 0.0))
-                if h <= 0.0:
-                    h = 1e-3 * dt
+                h = max(h, 1e-3 * dt)
                 u_x = 0.0
                 u_y = 0.0
                 v_x = base_x
                 v_y = base_y
                 pass_energy[i, j] = 0.0
             m_h = mass[j] / h
-            admittance = m_h + k_total * h + damping[j]
-            drive_x = m_h * v_x - k_total * u_x + k_n * sum_x + (k_total * h + damping[j]) * base_x
-            drive_y = m_h * v_y - k_total * u_y + k_n * sum_y + (k_total * h + damping[j]) * base_y
+            viscous = k_total * h + damping[j]
+            admittance = m_h + viscous
+            drive_x = m_h * v_x - k_total * u_x + k_n * sum_x + viscous * base_x
+            drive_y = m_h * v_y - k_total * u_y + k_n * sum_y + viscous * base_y
             drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
-            local_pressure = nominal / land_ratio
-            limit = static_friction(friction_code, friction_params, local_pressure) * normal_force
+            factor = pressure_factor(friction_code, friction_params, nominal / land_ratio)
+            limit = static_coefficient(friction_code, friction_params, factor) * normal_force
             if drive <= limit:
                 new_vx = 0.0
                 new_vy = 0.0
@@ -326,49 +390,62 @@ def brush_layer_step(deflection, tip_velocity, pass_energy, in_contact, wear_mas
                 speed = 0.0
                 power = 0.0
             else:
-                speed = sliding_speed(friction_code, friction_params, local_pressure,
-                                      normal_force, admittance, drive)
+                speed = sliding_speed(friction_code, friction_params, factor, normal_force,
+                                      admittance, drive)
                 if speed > 0.0:
-                    mu, _ = friction_coefficient(friction_code, friction_params, local_pressure,
-                                                 speed)
+                    mu, _ = speed_coefficient(friction_code, friction_params, factor, speed)
                 else:
-                    mu = static_friction(friction_code, friction_params, local_pressure)
+                    mu = static_coefficient(friction_code, friction_params, factor)
                 new_vx = speed * drive_x / drive
                 new_vy = speed * drive_y / drive
                 force_x = -mu * normal_force * drive_x / drive
                 force_y = -mu * normal_force * drive_y / drive
                 power = mu * normal_force * speed
-                totals[TOTAL_SLIDING] += 1.0
+                sliding += 1.0
             rate_x = new_vx - base_x
             rate_y = new_vy - base_y
-            deflection[i, j, 0] = u_x + h * rate_x
-            deflection[i, j, 1] = u_y + h * rate_y
-            tip_velocity[i, j, 0] = new_vx
-            tip_velocity[i, j, 1] = new_vy
-            in_contact[i, j] = True
-            energy_before = pass_energy[i, j]
-            pass_energy[i, j] = energy_before + power * h
+            # what backward Euler dissipates on this brush in this step (energy bookkeeping)
+            numerical += 0.5 * k_total * h * h * (rate_x * rate_x + rate_y * rate_y) + 0.5 * mass[
+                j] * ((new_vx - v_x) ** 2 + (new_vy - v_y) ** 2)
+            kinematics[i, j, UX] = u_x + h * rate_x
+            kinematics[i, j, UY] = u_y + h * rate_y
+            kinematics[i, j, VX] = new_vx
+            kinematics[i, j, VY] = new_vy
+            flags[i, j] = IN
+            pass_energy[i, j] += power * h
             covered = 0.0
             if contact_length[j] > 0.0:
                 covered = (area[j] / width[j]) * travel_speed / contact_length[j]
             dm = wear_mass_increment(wear_code, wear_params, power, normal_force, area[j],
                                      width[j], speed, covered, pass_energy[i, j], rho, h)
             wear_mass[i, j] += dm
-            brush_force[w, j, 0] = force_x
-            brush_force[w, j, 1] = force_y
-            brush_power[w, j] = power
-            scale = h / dt  # a brush that entered mid-step acts for part of it
-            totals[TOTAL_FX] += force_x * scale
-            totals[TOTAL_FY] += force_y * scale
-            totals[TOTAL_MZ] += (x * force_y - y * force_x) * scale
-            totals[TOTAL_FZ] += normal_force * scale
-            totals[TOTAL_MX] += y * normal_force * scale
-            totals[TOTAL_FRICTION_POWER] += power * scale
-            totals[TOTAL_DAMPING_POWER] += damping[j] * (rate_x * rate_x + rate_y * rate_y) * scale
-            totals[TOTAL_INPUT_POWER] += -(force_x * base_x + force_y * base_y) * scale
-            totals[TOTAL_WEAR_MASS] += dm
-            totals[TOTAL_CONTACT] += 1.0
-    return totals
+            share = h / dt  # a brush that entered mid-step acts for part of it
+            fx += force_x * share
+            fy += force_y * share
+            mz += (x * force_y - y * force_x) * share
+            fz += normal_force * share
+            mx += y * normal_force * share
+            friction_power += power * share
+            damping_power += damping[j] * (rate_x * rate_x + rate_y * rate_y) * share
+            input_power -= (force_x * base_x + force_y * base_y) * share
+            lost += dm
+            contact += 1.0
+    if coupled:
+        for w in range(n_w):
+            slot[theta_index[w]] = -1
+    totals[TOTAL_FX] = fx
+    totals[TOTAL_FY] = fy
+    totals[TOTAL_MZ] = mz
+    totals[TOTAL_FZ] = fz
+    totals[TOTAL_MX] = mx
+    totals[TOTAL_FRICTION_POWER] = friction_power
+    totals[TOTAL_DAMPING_POWER] = damping_power
+    totals[TOTAL_EXIT_ENERGY] = exit_energy
+    totals[TOTAL_WEAR_MASS] = lost
+    totals[TOTAL_SLIDING] = sliding
+    totals[TOTAL_CONTACT] = contact
+    totals[TOTAL_INPUT_POWER] = input_power
+    totals[TOTAL_NUMERICAL_POWER] = numerical / dt
 
 
 @njit(cache=True)
@@ -424,8 +501,7 @@ N_STRUCTURE = 9
 
 
 @njit(cache=True)
-def advance_tyre(n_steps, dt, rotation, deflection, tip_velocity, pass_energy, in_contact,
-                 wear_mass, y_position, pressure_grid, grid_x0, grid_dx, pressure_scale,
+def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position, pressure_grid, grid_x0, grid_dx, pressure_scale,
                  lead_edge, trail_edge, contact_length, mass, stiffness, damping, area, width,
                  coupling, friction_code, friction_params, wear_code, wear_params, rho,
                  land_ratio, window_half_length, rolling_radius, hub_vx, hub_vy, hub_spin,
@@ -463,15 +539,16 @@ def advance_tyre(n_steps, dt, rotation, deflection, tip_velocity, pass_energy, i
 
     Other parameters are those of :func:`brush_layer_step` and :func:`newmark_step`.
     """
-    n_theta = deflection.shape[0]
-    n_y = deflection.shape[1]
+    n_theta = kinematics.shape[0]
+    n_y = kinematics.shape[1]
     pitch_angle = 2.0 * np.pi / n_theta
     half_count = int(np.ceil(window_half_length / (rolling_radius * pitch_angle))) + 1
     n_w = 2 * half_count + 1
     theta_index = np.zeros(n_w, dtype=np.int64)
     x_position = np.zeros(n_w)
-    brush_force = np.zeros((n_w, n_y, 2))
-    brush_power = np.zeros((n_w, n_y))
+    old = np.zeros((n_w, n_y, 2))
+    totals = np.zeros(N_TOTALS)
+    slot = np.full(n_theta, -1, dtype=np.int64)
     force = np.zeros(N_STRUCTURE)
     for step in range(n_steps):
         ring_spin = hub_spin + (0.0 if rigid else velocity[RING_TORSION])
@@ -502,13 +579,12 @@ def advance_tyre(n_steps, dt, rotation, deflection, tip_velocity, pass_energy, i
         slip_y = road_y + plate_vy
         yaw_rate = plate_yaw_rate + hub_spin * np.sin(camber)
         travel = np.sqrt(hub_vx * hub_vx + hub_vy * hub_vy)
-        totals = brush_layer_step(
-            deflection, tip_velocity, pass_energy, in_contact, wear_mass, theta_index,
-            x_position, y_position, pressure_grid, grid_x0, grid_dx, pressure_scale,
-            lead_edge, trail_edge, contact_length, mass, stiffness, damping, area, width,
-            coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel, dt, friction_code,
-            friction_params, wear_code, wear_params, rho, land_ratio, brush_force,
-            brush_power)
+        brush_layer_step(
+            kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+            pressure_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
+            contact_length, mass, stiffness, damping, area, width, coupling, slip_x, slip_y,
+            yaw_rate, rolling_speed, travel, dt, friction_code, friction_params, wear_code,
+            wear_params, rho, land_ratio, old, slot, totals)
         for t in range(N_TOTALS):
             totals_record[step, t] = totals[t]
         if not rigid:

@@ -14,7 +14,7 @@ import numpy as np
 from parrt.footprint import FOOTPRINT_MODELS, Footprint, Foundation, roll_stiffness, solve_footprint
 from parrt.friction import FRICTION_LAWS
 from parrt.grid import BrushGrid, build_grid
-from parrt.kernels import N_STRUCTURE
+from parrt.kernels import N_KINEMATICS, N_STRUCTURE, OUT, UX, UY, VX, VY
 from parrt.parameters import TyreParameters
 from parrt.ring import Structure, build_structure, scaled_elements, vertical_stiffness
 from parrt.wear import WEAR_LAWS
@@ -26,12 +26,13 @@ class TyreState:
 
     Attributes
     ----------
-    deflection, tip_velocity : numpy.ndarray
-        Brush tip displacement [m] and tip velocity over the road [m/s], ``(n_theta, n_y, 2)``.
+    kinematics : numpy.ndarray
+        Brush tip displacement [m] and tip velocity over the road [m/s],
+        ``(n_theta, n_y, 4)`` laid out as ``parrt.kernels.UX, UY, VX, VY``.
+    flags : numpy.ndarray
+        Contact flag of each brush (``parrt.kernels.OUT`` or ``IN``).
     pass_energy : numpy.ndarray
         Frictional energy of each brush's current pass [J].
-    in_contact : numpy.ndarray
-        Whether each brush is in the patch.
     wear_mass : numpy.ndarray
         Mass each brush has lost [kg], ``(n_theta, n_y)``: the wear map.
     rotation : numpy.ndarray
@@ -40,10 +41,9 @@ class TyreState:
         Ring and plate state (:mod:`parrt.ring`).
     """
 
-    deflection: np.ndarray
-    tip_velocity: np.ndarray
+    kinematics: np.ndarray
+    flags: np.ndarray
     pass_energy: np.ndarray
-    in_contact: np.ndarray
     wear_mass: np.ndarray
     rotation: np.ndarray = field(default_factory=lambda: np.zeros(1))
     displacement: np.ndarray = field(default_factory=lambda: np.zeros(N_STRUCTURE))
@@ -54,8 +54,23 @@ class TyreState:
     def new(cls, grid: BrushGrid) -> TyreState:
         """Undeformed, unworn tyre at rest."""
         shape = (grid.n_theta, grid.n_y)
-        return cls(np.zeros((*shape, 2)), np.zeros((*shape, 2)), np.zeros(shape),
-                   np.zeros(shape, dtype=bool), np.zeros(shape))
+        return cls(np.zeros((*shape, N_KINEMATICS)), np.zeros(shape, dtype=np.int8),
+                   np.zeros(shape), np.zeros(shape))
+
+    @property
+    def deflection(self) -> np.ndarray:
+        """Tip displacement relative to the base [m], ``(n_theta, n_y, 2)`` (a view)."""
+        return self.kinematics[..., UX:UY + 1]
+
+    @property
+    def tip_velocity(self) -> np.ndarray:
+        """Tip velocity over the road [m/s], ``(n_theta, n_y, 2)`` (a view)."""
+        return self.kinematics[..., VX:VY + 1]
+
+    @property
+    def in_contact(self) -> np.ndarray:
+        """Whether each brush is in the patch."""
+        return self.flags != OUT
 
     def copy(self) -> TyreState:
         """Independent copy."""

@@ -36,12 +36,13 @@ from parrt.kernels import (
     TOTAL_INPUT_POWER,
     TOTAL_MX,
     TOTAL_MZ,
+    TOTAL_NUMERICAL_POWER,
     TOTAL_SLIDING,
     TOTAL_WEAR_MASS,
 )
 from parrt.model import TyreModel, TyreState
 
-STEPS_PER_PITCH = 2  # default time resolution: two steps while a brush moves one pitch
+STEPS_PER_PITCH = 8  # default time resolution: eight steps while a brush moves one pitch
 MAX_STEP = 2e-4  # s: at low speed the structure, not the pitch, limits the step
 
 
@@ -133,6 +134,9 @@ class SteadyResult:
     friction_power, damping_power, exit_power, input_power : float
         Frictional power, brush damper power, elastic energy released at the trailing edge per
         second, and power put in by the motion of the belt over the road [W].
+    numerical_power : float
+        What the time integration dissipates (backward Euler's ``K|du|^2/2 + m|dv|^2/2``
+        per step), first order in the step [W].
     wear_rate : float
         Mass loss rate [kg/s].
     sliding_fraction : float
@@ -150,6 +154,7 @@ class SteadyResult:
     damping_power: float
     exit_power: float
     input_power: float
+    numerical_power: float
     wear_rate: float
     sliding_fraction: float
     plate_yaw: float
@@ -174,8 +179,8 @@ def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_step
     totals = np.zeros((n_steps, N_TOTALS))
     states = np.zeros((n_steps, N_STRUCTURE))
     kernels.advance_tyre(
-        n_steps, dt, state.rotation, state.deflection, state.tip_velocity, state.pass_energy,
-        state.in_contact, state.wear_mass, grid.y_centres, footprint.pressure, footprint.x0,
+        n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
+        state.wear_mass, grid.y_centres, footprint.pressure, footprint.x0,
         footprint.dx, 1.0, footprint.lead, footprint.trail, footprint.length, grid.mass,
         grid.stiffness, grid.damping, grid.area, grid.width,
         model.tyre.values["neighbour_coupling"], model.friction_code, model.friction_params,
@@ -309,6 +314,7 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
         damping_power=float(mean[TOTAL_DAMPING_POWER]),
         exit_power=float(mean[TOTAL_EXIT_ENERGY] / dt),
         input_power=float(mean[TOTAL_INPUT_POWER]),
+        numerical_power=float(mean[TOTAL_NUMERICAL_POWER]),
         wear_rate=float(mean[TOTAL_WEAR_MASS] / dt),
         sliding_fraction=float(mean[TOTAL_SLIDING] / contact),
         plate_yaw=float(state.displacement[PLATE_YAW]),

@@ -1,0 +1,90 @@
+"""An analytic tyre table for tests and benchmarks: never used by production code.
+
+A Magic-Formula-like passenger tyre in the manner of a 195/65 R15 (Pacejka, *Tyre and Vehicle
+Dynamics*, 2012, ch. 4): cornering stiffness ~70 kN/rad and longitudinal slip stiffness ~95 kN at
+4.5 kN, peak friction ~1.1 falling slowly with load, camber thrust, cosine weighting for combined
+slip, pneumatic trail for the aligning moment, relaxation lengths ~0.4 m (lateral) and ~0.25 m
+(longitudinal). ISO 8855: positive slip angle gives negative Fy, positive slip ratio positive Fx,
+positive inclination (rotation about x) negative Fy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+FZ0 = 4500.0  # N, nominal load
+C_ALPHA0 = 70e3  # N/rad at FZ0
+C_KAPPA_PER_FZ = 21.0  # longitudinal slip stiffness / Fz [-]
+MU0 = 1.1  # peak friction at FZ0
+MU_LOAD = -0.08  # relative change of mu per unit relative load change
+C_GAMMA_PER_FZ = 1.0  # camber stiffness / Fz [1/rad]
+TRAIL0 = 0.035  # m, pneumatic trail at zero slip, FZ0
+
+
+def mu(fz):
+    """Peak friction coefficient against load [-]."""
+    return MU0 * (1.0 + MU_LOAD * (fz - FZ0) / FZ0)
+
+
+def cornering_stiffness(fz):
+    """Cornering stiffness [N/rad] against load (saturating)."""
+    shape = np.sin(2.0 * np.arctan(fz / (1.5 * FZ0)))
+    return C_ALPHA0 * shape / np.sin(2.0 * np.arctan(1.0 / 1.5))
+
+
+def forces(kappa, alpha, fz, gamma):
+    """Fx, Fy [N] and Mz [N m] of the road on the tyre (ISO), broadcasting arrays."""
+    kappa, alpha, fz, gamma = np.broadcast_arrays(*(np.asarray(a, dtype=float)
+                                                    for a in (kappa, alpha, fz, gamma)))
+    d = mu(fz) * fz
+    # lateral, pure slip; camber acts as an equivalent slip angle
+    cy, ey = 1.3, -0.5
+    by = cornering_stiffness(fz) / (cy * d)
+    alpha_eq = alpha + C_GAMMA_PER_FZ * fz * gamma / cornering_stiffness(fz)
+    x = by * alpha_eq
+    fy0 = -d * np.sin(cy * np.arctan(x - ey * (x - np.arctan(x))))
+    # longitudinal, pure slip
+    cx, ex = 1.6, 0.0
+    bx = C_KAPPA_PER_FZ * fz / (cx * d * 1.05)
+    xk = bx * kappa
+    fx0 = 1.05 * d * np.sin(cx * np.arctan(xk - ex * (xk - np.arctan(xk))))
+    # combined slip: cosine weighting (Pacejka 2012, sec. 4.3.2)
+    gxa = np.cos(np.arctan(10.0 * alpha))
+    gyk = np.cos(np.arctan(8.0 * kappa))
+    fx = fx0 * gxa
+    fy = fy0 * gyk
+    trail = TRAIL0 * np.sqrt(fz / FZ0) * np.cos(np.arctan(9.0 * alpha_eq)) * gyk
+    mz = -trail * fy
+    return fx, fy, mz
+
+
+def relaxation_lengths(fz):
+    """Lateral and longitudinal relaxation lengths [m] against load."""
+    fz = np.asarray(fz, dtype=float)
+    return 0.26 + 0.14 * fz / FZ0, 0.16 + 0.09 * fz / FZ0
+
+
+def make_table(n_kappa: int = 41, n_alpha: int = 49, fz=(1500.0, 3000.0, 4500.0, 6000.0,
+               7500.0), n_gamma: int = 5) -> xr.Dataset:
+    """The tyre table in the layout of ``tyre_table.nc`` (dims slip_ratio, slip_angle, fz, camber)."""
+    kappa = np.linspace(-0.3, 0.3, n_kappa)
+    alpha = np.linspace(-np.radians(12.0), np.radians(12.0), n_alpha)
+    fz = np.asarray(fz, dtype=float)
+    gamma = np.linspace(-np.radians(4.0), np.radians(4.0), n_gamma)
+    k, a, z, g = np.meshgrid(kappa, alpha, fz, gamma, indexing="ij")
+    fx, fy, mz = forces(k, a, z, g)
+    sy, sx = relaxation_lengths(fz)
+    dims = ("slip_ratio", "slip_angle", "fz", "camber")
+    return xr.Dataset(
+        {"Fx": (dims, fx, {"units": "N", "long_name": "longitudinal force"}),
+         "Fy": (dims, fy, {"units": "N", "long_name": "lateral force"}),
+         "Mz": (dims, mz, {"units": "N m", "long_name": "aligning moment"}),
+         "relaxation_length_lateral": (("fz",), sy, {"units": "m"}),
+         "relaxation_length_longitudinal": (("fz",), sx, {"units": "m"})},
+        coords={"slip_ratio": ("slip_ratio", kappa, {"units": "1"}),
+                "slip_angle": ("slip_angle", alpha, {"units": "rad"}),
+                "fz": ("fz", fz, {"units": "N"}),
+                "camber": ("camber", gamma, {"units": "rad"})},
+        attrs={"Conventions": "CF-1.10", "axis_system": "ISO 8855",
+               "title": "synthetic Magic-Formula test table (tests only)"})

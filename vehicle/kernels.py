@@ -1,0 +1,521 @@
+"""numba kernels of the vehicle: table tyre, 14-DOF chassis step, driver and the time loop.
+
+Arrays and scalars in, arrays out; no Python objects. Pure-numpy twins live in
+``tests/reference/vehicle_*.py`` and the tests compare them. No fastmath.
+
+Conventions: ISO 8855 (x forward, y left, z up); wheels in the order LF, RF, LR, RR; SI units.
+Chassis states are in the yaw frame (small roll and pitch); heave, roll, pitch and wheel travel
+are deviations from static equilibrium, so the static state is exact by construction.
+
+Time integration: semi-implicit (symplectic) Euler with a fixed step. Velocities are advanced
+with the forces of the current state, then positions with the new velocities; tyre deflections
+are advanced last with the new velocities and an implicit decay term; brake and rolling
+resistance torque act as Coulomb friction on the wheel spin, applied by projection (a wheel at
+rest under a brake stays exactly at rest). See ``docs/vehicle.md``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+# ---- packed vehicle parameters (vehicle.parameters.pack) -----------------------------------
+(VP_M, VP_MS, VP_IXX, VP_IYY, VP_IZZ, VP_A, VP_B, VP_HS, VP_TF, VP_TR, VP_HRCF, VP_HRCR,
+ VP_KF, VP_KR, VP_KBF, VP_KBR, VP_CF, VP_CR, VP_KT, VP_CT, VP_MUF, VP_MUR, VP_RL, VP_RE,
+ VP_IWF, VP_IWR, VP_CAMF, VP_CAMR, VP_CGF, VP_CGR, VP_TOEF, VP_TOER, VP_TGF, VP_TGR,
+ VP_TMAX, VP_PMAX, VP_DRIVEF, VP_TBMAX, VP_BFRONT, VP_CDA, VP_RHO, VP_FR, VP_G, VP_TAULOW,
+ VP_VLOW, VP_HRA) = range(46)
+VP_FZ0 = 46  # 4 static tyre loads
+VP_F0 = 50  # 4 static suspension forces
+N_VP = 54
+
+# ---- packed driver parameters (vehicle.driver.pack) ----------------------------------------
+(DP_PREVIEW_TIME, DP_PREVIEW_MIN, DP_UNDERSTEER, DP_STEER_LAG, DP_SPEED_GAIN,
+ DP_SPEED_INT_GAIN, DP_LONG_LAG, DP_SPEED_PREVIEW, DP_PATH_LIMIT, DP_MAX_STEER,
+ DP_HOLD_BRAKE) = range(11)
+N_DP = 11
+
+# ---- state vector ---------------------------------------------------------------------------
+(S_X, S_Y, S_PSI, S_U, S_V, S_R, S_Z, S_W, S_PHI, S_P, S_TH, S_Q) = range(12)
+S_ZW, S_ZWD, S_OM, S_XIX, S_XIY = 12, 16, 20, 24, 28  # 4 wheels each
+S_DELTA, S_FCMD, S_IV = 32, 33, 34
+N_STATE = 35
+
+# ---- accelerations --------------------------------------------------------------------------
+A_AX, A_AY, A_UD, A_VD, A_RD, A_ZDD, A_PDD, A_QDD = range(8)
+A_ZWDD = 8
+N_ACC = 12
+
+# ---- per-wheel work quantities --------------------------------------------------------------
+(W_FX, W_FY, W_FZ, W_MZ, W_ALPHA, W_KAPPA, W_GAMMA, W_DELTA, W_VXW, W_VYW, W_SIGX, W_SIGY,
+ W_TDRIVE, W_TBRAKE, W_FXB, W_FYB, W_XIDX, W_XIDY) = range(18)
+N_WQ = 18
+
+# ---- recorded channels ----------------------------------------------------------------------
+(C_T, C_X, C_Y, C_YAW, C_SPEED, C_VX, C_VY, C_AX, C_AY, C_R, C_STEER, C_ROLL, C_PITCH,
+ C_HEAVE, C_S, C_EY, C_VT, C_AT, C_FCMD, C_SECTION, C_EPSI) = range(21)
+N_CHASSIS = 21
+WHEEL_CHANNELS = (W_FX, W_FY, W_FZ, W_MZ, W_ALPHA, W_KAPPA, W_GAMMA, W_DELTA, W_VXW,
+                  W_TDRIVE, W_TBRAKE)
+N_WHEEL_CH = 11
+N_CHANNELS = N_CHASSIS + 4 * N_WHEEL_CH
+C_OMEGA = N_CHANNELS  # wheel speeds recorded after the per-wheel blocks (4 columns)
+N_RECORD = N_CHANNELS + 4
+
+# ---- run status -----------------------------------------------------------------------------
+OK, NOT_FINITE, LEFT_PATH, TIMEOUT = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def locate(grid, x):
+    """Cell index ``i`` and weight ``w`` in [0, 1] of ``x`` on an increasing grid, clamped."""
+    n = grid.shape[0]
+    if x <= grid[0]:
+        return 0, 0.0
+    if x >= grid[n - 1]:
+        return n - 2, 1.0
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if grid[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo, (x - grid[lo]) / (grid[lo + 1] - grid[lo])
+
+
+@njit(cache=True)
+def lookup(kg, ag, zg, cg, values, kappa, alpha, fz, gamma):
+    """Multilinear table interpolation of (Fx, Fy, Mz); see :mod:`vehicle.tyre` for the edges."""
+    if not fz > 0.0:
+        return 0.0, 0.0, 0.0
+    fz_c = min(max(fz, zg[0]), zg[zg.shape[0] - 1])
+    scale = fz / fz_c
+    i0, w0 = locate(kg, kappa)
+    i1, w1 = locate(ag, alpha)
+    i2, w2 = locate(zg, fz_c)
+    i3, w3 = locate(cg, gamma)
+    fx = 0.0
+    fy = 0.0
+    mz = 0.0
+    for a in range(2):
+        wa = w0 if a else 1.0 - w0
+        for b in range(2):
+            wb = wa * (w1 if b else 1.0 - w1)
+            for c in range(2):
+                wc = wb * (w2 if c else 1.0 - w2)
+                for d in range(2):
+                    w = wc * (w3 if d else 1.0 - w3)
+                    fx += w * values[i0 + a, i1 + b, i2 + c, i3 + d, 0]
+                    fy += w * values[i0 + a, i1 + b, i2 + c, i3 + d, 1]
+                    mz += w * values[i0 + a, i1 + b, i2 + c, i3 + d, 2]
+    return fx * scale, fy * scale, mz * scale
+
+
+@njit(cache=True)
+def table_lookup(kg, ag, zg, cg, values, kappa, alpha, fz, gamma):
+    """(Fx [N], Fy [N], Mz [N m]) at one operating point, as an array."""
+    out = np.empty(3)
+    out[0], out[1], out[2] = lookup(kg, ag, zg, cg, values, kappa, alpha, fz, gamma)
+    return out
+
+
+@njit(cache=True)
+def transient_slip(xi_x, xi_y, xid_x, xid_y, sigma_x, sigma_y, vx, tau_low, v_low):
+    """Slip ratio and slip angle [rad] from the tyre deflections (no division by speed).
+
+    ``kappa' = (xi_x + tau xi_x') / sigma_x`` and ``tan(alpha') = -(xi_y + tau xi_y') / sigma_y``
+    where ``tau = tau_low * max(0, 1 - |vx| / v_low)`` adds carcass damping at low speed.
+    """
+    tau = tau_low * max(0.0, 1.0 - abs(vx) / v_low)
+    kappa = (xi_x + tau * xid_x) / sigma_x
+    alpha = np.arctan(-(xi_y + tau * xid_y) / sigma_y)
+    return kappa, alpha
+
+
+@njit(cache=True)
+def deflection_rate(xi, slip_velocity, vx, sigma):
+    """``d xi / dt = -V_s - |V_x| xi / sigma`` [m/s]: contact point of the stretched string."""
+    return -slip_velocity - abs(vx) * xi / sigma
+
+
+@njit(cache=True)
+def deflection_update(xi, slip_velocity, vx, sigma, dt):
+    """One step of the deflection equation, implicit in the decay term [m]."""
+    return (xi - dt * slip_velocity) / (1.0 + dt * abs(vx) / sigma)
+
+
+@njit(cache=True)
+def _wheel_geometry(vp, i):
+    """x, y position [m], side (+1 left), and whether front, of wheel ``i``."""
+    front = i < 2
+    side = 1.0 if i % 2 == 0 else -1.0
+    x = vp[VP_A] if front else -vp[VP_B]
+    y = side * 0.5 * (vp[VP_TF] if front else vp[VP_TR])
+    return x, y, side, front
+
+
+@njit(cache=True)
+def _contact_velocity(state, x, y, delta):
+    """Contact-point velocity in the wheel frame (longitudinal, lateral) [m/s]."""
+    vxc = state[S_U] - state[S_R] * y
+    vyc = state[S_V] + state[S_R] * x
+    c = np.cos(delta)
+    s = np.sin(delta)
+    return vxc * c + vyc * s, -vxc * s + vyc * c
+
+
+@njit(cache=True)
+def vehicle_forces(state, t_axle, t_brake, vp, kg, ag, zg, cg, values, sgz, sgy, sgx, wq, acc):
+    """Tyre, suspension and chassis forces of one state: fills ``wq`` (4, N_WQ) and ``acc``.
+
+    Parameters
+    ----------
+    state : float64[N_STATE]
+    t_axle : float
+        Drive torque on the front axle [N m], split equally by the open differential.
+    t_brake : float
+        Total brake torque command [N m], split front/rear by ``vp[VP_BFRONT]``.
+    vp : float64[N_VP]
+        Packed vehicle parameters.
+    kg, ag, zg, cg, values : arrays
+        Tyre table grids (slip ratio, slip angle, load, camber) and (Fx, Fy, Mz) values.
+    sgz, sgy, sgx : arrays
+        Load grid and lateral, longitudinal relaxation lengths over it [N, m, m].
+    """
+    sum_fx = 0.0
+    sum_fy = 0.0
+    sum_mz = 0.0
+    for i in range(4):
+        x, y, side, front = _wheel_geometry(vp, i)
+        comp = state[S_ZW + i] - (state[S_Z] + y * state[S_PHI] - x * state[S_TH])
+        camber = (vp[VP_CAMF] + vp[VP_CGF] * comp) if front else (vp[VP_CAMR] + vp[VP_CGR] * comp)
+        toe = (vp[VP_TOEF] + vp[VP_TGF] * comp) if front else (vp[VP_TOER] + vp[VP_TGR] * comp)
+        gamma = -side * camber + state[S_PHI]
+        delta = (state[S_DELTA] if front else 0.0) - side * toe
+        fz = vp[VP_FZ0 + i] - vp[VP_KT] * state[S_ZW + i] - vp[VP_CT] * state[S_ZWD + i]
+        fz = max(fz, 0.0)
+        fz_c = min(max(fz, sgz[0]), sgz[sgz.shape[0] - 1])
+        sig_y = np.interp(fz_c, sgz, sgy)
+        sig_x = np.interp(fz_c, sgz, sgx)
+        vxw, vyw = _contact_velocity(state, x, y, delta)
+        xid_x = deflection_rate(state[S_XIX + i], vxw - state[S_OM + i] * vp[VP_RE], vxw, sig_x)
+        xid_y = deflection_rate(state[S_XIY + i], vyw, vxw, sig_y)
+        kappa, alpha = transient_slip(state[S_XIX + i], state[S_XIY + i], xid_x, xid_y, sig_x,
+                                      sig_y, vxw, vp[VP_TAULOW], vp[VP_VLOW])
+        fx, fy, mz = lookup(kg, ag, zg, cg, values, kappa, alpha, fz, gamma)
+        c = np.cos(delta)
+        s = np.sin(delta)
+        wq[i, W_FX] = fx
+        wq[i, W_FY] = fy
+        wq[i, W_FZ] = fz
+        wq[i, W_MZ] = mz
+        wq[i, W_ALPHA] = alpha
+        wq[i, W_KAPPA] = kappa
+        wq[i, W_GAMMA] = gamma
+        wq[i, W_DELTA] = delta
+        wq[i, W_VXW] = vxw
+        wq[i, W_VYW] = vyw
+        wq[i, W_SIGX] = sig_x
+        wq[i, W_SIGY] = sig_y
+        wq[i, W_TDRIVE] = 0.5 * t_axle * (vp[VP_DRIVEF] if front else 1.0 - vp[VP_DRIVEF])
+        wq[i, W_TBRAKE] = 0.5 * t_brake * (vp[VP_BFRONT] if front else 1.0 - vp[VP_BFRONT])
+        wq[i, W_FXB] = fx * c - fy * s
+        wq[i, W_FYB] = fx * s + fy * c
+        wq[i, W_XIDX] = xid_x
+        wq[i, W_XIDY] = xid_y
+        sum_fx += wq[i, W_FXB]
+        sum_fy += wq[i, W_FYB]
+        sum_mz += mz + x * wq[i, W_FYB] - y * wq[i, W_FXB]
+    drag = 0.5 * vp[VP_RHO] * vp[VP_CDA] * state[S_U] * abs(state[S_U])
+    ax = (sum_fx - drag) / vp[VP_M]
+    ay = sum_fy / vp[VP_M]
+    acc[A_AX] = ax
+    acc[A_AY] = ay
+    acc[A_UD] = ax + state[S_V] * state[S_R]
+    acc[A_VD] = ay - state[S_U] * state[S_R]
+    acc[A_RD] = sum_mz / vp[VP_IZZ]
+    # suspension: springs, dampers, anti-roll bars, roll-centre (jacking) forces on the body
+    heave = 0.0
+    roll = 0.0
+    pitch = 0.0
+    sum_fxp = 0.0
+    sum_fyp = 0.0
+    m_u_total = 2.0 * (vp[VP_MUF] + vp[VP_MUR])
+    wheelbase = vp[VP_A] + vp[VP_B]
+    for axle in range(2):
+        i_l = 2 * axle
+        front = axle == 0
+        x, y_l, _, _ = _wheel_geometry(vp, i_l)
+        k = vp[VP_KF] if front else vp[VP_KR]
+        cdamp = vp[VP_CF] if front else vp[VP_CR]
+        kbar = vp[VP_KBF] if front else vp[VP_KBR]
+        hrc = vp[VP_HRCF] if front else vp[VP_HRCR]
+        m_u = vp[VP_MUF] if front else vp[VP_MUR]
+        comp_l = state[S_ZW + i_l] - (state[S_Z] + y_l * state[S_PHI] - x * state[S_TH])
+        comp_r = state[S_ZW + i_l + 1] - (state[S_Z] - y_l * state[S_PHI] - x * state[S_TH])
+        bar = kbar * (comp_l - comp_r)
+        for j in range(2):
+            i = i_l + j
+            y = y_l if j == 0 else -y_l
+            comp = comp_l if j == 0 else comp_r
+            rate = state[S_ZWD + i] - (state[S_W] + y * state[S_P] - x * state[S_Q])
+            fyp = wq[i, W_FYB] - m_u * ay
+            fxp = wq[i, W_FXB] - m_u * ax
+            fv = k * comp + cdamp * rate + (bar if j == 0 else -bar) - fyp * hrc / y
+            heave += fv
+            roll += y * fv
+            pitch -= x * fv
+            sum_fxp += fxp
+            sum_fyp += fyp
+            # unsprung inertia couples go straight to the tyres (``direct``: load gained)
+            direct = -m_u * ay * vp[VP_RL] / y
+            direct += (-1.0 if front else 1.0) * m_u_total * ax * vp[VP_RL] / (2.0 * wheelbase)
+            acc[A_ZWDD + i] = (wq[i, W_FZ] - vp[VP_FZ0 + i] - fv - direct) / m_u
+    h_arm = vp[VP_HS] - vp[VP_HRA]
+    acc[A_ZDD] = heave / vp[VP_MS]
+    acc[A_PDD] = (roll + vp[VP_HS] * sum_fyp + vp[VP_MS] * vp[VP_G] * h_arm * state[S_PHI]) \
+        / vp[VP_IXX]
+    acc[A_QDD] = (pitch - vp[VP_HS] * sum_fxp) / vp[VP_IYY]
+
+
+@njit(cache=True)
+def advance(state, wq, acc, vp, dt):
+    """Semi-implicit Euler step of the mechanical and tyre states (in place)."""
+    state[S_U] += dt * acc[A_UD]
+    state[S_V] += dt * acc[A_VD]
+    state[S_R] += dt * acc[A_RD]
+    state[S_W] += dt * acc[A_ZDD]
+    state[S_P] += dt * acc[A_PDD]
+    state[S_Q] += dt * acc[A_QDD]
+    for i in range(4):
+        front = i < 2
+        state[S_ZWD + i] += dt * acc[A_ZWDD + i]
+        inertia = vp[VP_IWF] if front else vp[VP_IWR]
+        om = state[S_OM + i] + dt * (wq[i, W_TDRIVE] - wq[i, W_FX] * vp[VP_RL]) / inertia
+        resist = wq[i, W_TBRAKE] + vp[VP_FR] * wq[i, W_FZ] * vp[VP_RL]
+        stop = dt * resist / inertia
+        if abs(om) <= stop:
+            om = 0.0
+        else:
+            om -= stop if om > 0.0 else -stop
+        state[S_OM + i] = om
+    c = np.cos(state[S_PSI])
+    s = np.sin(state[S_PSI])
+    state[S_X] += dt * (state[S_U] * c - state[S_V] * s)
+    state[S_Y] += dt * (state[S_U] * s + state[S_V] * c)
+    state[S_PSI] += dt * state[S_R]
+    state[S_Z] += dt * state[S_W]
+    state[S_PHI] += dt * state[S_P]
+    state[S_TH] += dt * state[S_Q]
+    for i in range(4):
+        state[S_ZW + i] += dt * state[S_ZWD + i]
+        x, y, _, _ = _wheel_geometry(vp, i)
+        vxw, vyw = _contact_velocity(state, x, y, wq[i, W_DELTA])
+        slip_x = vxw - state[S_OM + i] * vp[VP_RE]
+        state[S_XIX + i] = deflection_update(state[S_XIX + i], slip_x, vxw, wq[i, W_SIGX], dt)
+        state[S_XIY + i] = deflection_update(state[S_XIY + i], vyw, vxw, wq[i, W_SIGY], dt)
+
+
+@njit(cache=True)
+def project(ps, px, py, ph, x, y, j):
+    """Project (x, y) on the sampled path near segment ``j``.
+
+    Returns
+    -------
+    (int, float, float, float)
+        Segment index, arc length [m], lateral offset (+ left of the path) [m], heading [rad].
+    """
+    n = ps.shape[0]
+    while True:
+        dx = px[j + 1] - px[j]
+        dy = py[j + 1] - py[j]
+        seg2 = dx * dx + dy * dy
+        t = ((x - px[j]) * dx + (y - py[j]) * dy) / seg2
+        if t > 1.0 and j < n - 2:
+            j += 1
+        elif t < 0.0 and j > 0:
+            j -= 1
+        else:
+            break
+    seg = np.sqrt(seg2)
+    s = ps[j] + t * (ps[j + 1] - ps[j])
+    offset = (dx * (y - py[j]) - dy * (x - px[j])) / seg
+    heading = ph[j] + min(max(t, 0.0), 1.0) * (ph[j + 1] - ph[j])
+    return j, s, offset, heading
+
+
+@njit(cache=True)
+def path_point(ps, px, py, ph, s, j):
+    """Point (x, y) [m] at arc length ``s`` (straight extrapolation past the ends)."""
+    n = ps.shape[0]
+    while j < n - 2 and ps[j + 1] < s:
+        j += 1
+    while j > 0 and ps[j] > s:
+        j -= 1
+    if s >= ps[n - 1]:
+        d = s - ps[n - 1]
+        return px[n - 1] + d * np.cos(ph[n - 1]), py[n - 1] + d * np.sin(ph[n - 1])
+    if s <= ps[0]:
+        d = s - ps[0]
+        return px[0] + d * np.cos(ph[0]), py[0] + d * np.sin(ph[0])
+    t = (s - ps[j]) / (ps[j + 1] - ps[j])
+    return px[j] + t * (px[j + 1] - px[j]), py[j] + t * (py[j + 1] - py[j])
+
+
+@njit(cache=True)
+def speed_target(ps, pv2, pa, s):
+    """Target speed [m/s] (``v**2`` interpolated) and acceleration [m/s^2] at ``s``; 0 past end."""
+    n = ps.shape[0]
+    if s >= ps[n - 1]:
+        return 0.0, 0.0
+    j, w = locate(ps, s)
+    v2 = pv2[j] + w * (pv2[j + 1] - pv2[j])
+    return np.sqrt(max(v2, 0.0)), pa[j]
+
+
+@njit(cache=True)
+def driver(state, ps, px, py, ph, pv2, pa, dp, vp, j):
+    """Preview steering and speed control.
+
+    Steering: a pure-pursuit arc from the centre of gravity, tangent to its velocity, through
+    the path point ``preview_min + preview_time * u`` ahead; road-wheel angle
+    ``(l + K_u u**2) kappa_arc`` with the driver's estimate ``K_u`` of the understeer gradient.
+    Speed: the target speed and acceleration ``speed_preview * u`` ahead; force demand
+    ``m (a_target + k_p e_v + k_i int e_v) + drag + rolling resistance``.
+
+    Returns
+    -------
+    tuple
+        Steer demand [rad], force demand [N], segment index, arc length s [m], lateral offset [m],
+        heading error [rad], target speed [m/s], target acceleration [m/s^2].
+    """
+    u = state[S_U]
+    j, s, offset, heading = project(ps, px, py, ph, state[S_X], state[S_Y], j)
+    course = state[S_PSI] + np.arctan2(state[S_V], max(u, 1.0))
+    lp = dp[DP_PREVIEW_MIN] + dp[DP_PREVIEW_TIME] * max(u, 0.0)
+    xp, yp = path_point(ps, px, py, ph, s + lp, j)
+    c = np.cos(course)
+    sn = np.sin(course)
+    dx = c * (xp - state[S_X]) + sn * (yp - state[S_Y])
+    dy = -sn * (xp - state[S_X]) + c * (yp - state[S_Y])
+    kappa_arc = 2.0 * dy / (dx * dx + dy * dy)
+    wheelbase = vp[VP_A] + vp[VP_B]
+    steer = (wheelbase + dp[DP_UNDERSTEER] * u * u) * kappa_arc
+    steer = min(max(steer, -dp[DP_MAX_STEER]), dp[DP_MAX_STEER])
+    vt, at = speed_target(ps, pv2, pa, s + dp[DP_SPEED_PREVIEW] * max(u, 0.0))
+    ev = vt - u
+    resist = 0.5 * vp[VP_RHO] * vp[VP_CDA] * u * abs(u)
+    resist += vp[VP_FR] * vp[VP_M] * vp[VP_G] * min(max(u / 0.5, 0.0), 1.0)
+    force = vp[VP_M] * (at + dp[DP_SPEED_GAIN] * ev + dp[DP_SPEED_INT_GAIN] * state[S_IV]) \
+        + resist
+    heading_error = state[S_PSI] - heading
+    return steer, force, j, s, offset, heading_error, vt, at
+
+
+@njit(cache=True)
+def actuators(f_cmd, u, om_front, vp):
+    """Front-axle drive torque and total brake torque [N m] from a force command [N].
+
+    Drive torque is limited by the axle torque limit and the power at the wheels
+    (``P / omega`` only where it is the smaller, so nothing divides by a vanishing speed).
+    Returns (drive torque, brake torque, saturated flag).
+    """
+    if f_cmd >= 0.0:
+        torque = f_cmd * vp[VP_RL]
+        limit = vp[VP_TMAX]
+        if om_front * vp[VP_TMAX] > vp[VP_PMAX]:
+            limit = vp[VP_PMAX] / om_front
+        if torque > limit:
+            return limit, 0.0, True
+        return torque, 0.0, False
+    torque = -f_cmd * vp[VP_RL]
+    if torque > vp[VP_TBMAX]:
+        return 0.0, vp[VP_TBMAX], True
+    return 0.0, torque, False
+
+
+@njit(cache=True)
+def simulate(state, vp, dp, kg, ag, zg, cg, values, sgz, sgy, sgx, ps, px, py, ph, pv2, pa,
+             psec, dt, t_max, hold_time, every, record):
+    """Drive the car along the path until it has stopped at the end and held for ``hold_time``.
+
+    ``state`` is advanced in place; every ``every`` steps a row of ``record``
+    (n_rows, N_RECORD) is filled.
+
+    Returns
+    -------
+    (int, int, float, float, float)
+        Status (OK, NOT_FINITE, LEFT_PATH, TIMEOUT), rows written, time [s], arc length at the
+        end [m] and the time the car came to rest at the end of the path (-1 if it did not) [s].
+    """
+    wq = np.zeros((4, N_WQ))
+    acc = np.zeros(N_ACC)
+    n_steps = int(t_max / dt + 0.5)
+    j = 0
+    rows = 0
+    s_end = ps[ps.shape[0] - 1]
+    t_stop = -1.0
+    hold = False
+    s = 0.0
+    for k in range(n_steps + 1):
+        t = k * dt
+        steer_des, force_des, j, s, offset, e_psi, vt, at = driver(state, ps, px, py, ph, pv2,
+                                                                    pa, dp, vp, j)
+        if not hold and s >= s_end - 1.0 and abs(state[S_U]) < 0.05:
+            hold = True
+            t_stop = t
+        om_front = 0.5 * (state[S_OM] + state[S_OM + 1])
+        if hold:
+            t_axle, t_brake, saturated = 0.0, dp[DP_HOLD_BRAKE] * vp[VP_TBMAX], True
+        else:
+            t_axle, t_brake, saturated = actuators(state[S_FCMD], state[S_U], om_front, vp)
+        vehicle_forces(state, t_axle, t_brake, vp, kg, ag, zg, cg, values, sgz, sgy, sgx, wq,
+                       acc)
+        if k % every == 0 and rows < record.shape[0]:
+            _record(record[rows], t, state, wq, acc, s, offset, e_psi, vt, at, psec, ps)
+            rows += 1
+        if not (np.isfinite(state[S_U]) and np.isfinite(state[S_R])
+                and np.isfinite(state[S_PHI]) and np.isfinite(acc[A_RD])
+                and abs(state[S_PHI]) < 0.5):
+            return NOT_FINITE, rows, t, s, t_stop
+        if abs(offset) > dp[DP_PATH_LIMIT] and s < s_end:
+            return LEFT_PATH, rows, t, s, t_stop
+        if hold and t - t_stop >= hold_time:
+            return OK, rows, t, s, t_stop
+        advance(state, wq, acc, vp, dt)
+        state[S_DELTA] += dt / dp[DP_STEER_LAG] * (steer_des - state[S_DELTA])
+        state[S_FCMD] += dt / dp[DP_LONG_LAG] * (force_des - state[S_FCMD])
+        if not saturated:
+            state[S_IV] += dt * (vt - state[S_U])
+    return TIMEOUT, rows, n_steps * dt, s, t_stop
+
+
+@njit(cache=True)
+def _record(row, t, state, wq, acc, s, offset, e_psi, vt, at, psec, ps):
+    row[C_T] = t
+    row[C_X] = state[S_X]
+    row[C_Y] = state[S_Y]
+    row[C_YAW] = state[S_PSI]
+    row[C_SPEED] = np.sqrt(state[S_U] ** 2 + state[S_V] ** 2)
+    row[C_VX] = state[S_U]
+    row[C_VY] = state[S_V]
+    row[C_AX] = acc[A_AX]
+    row[C_AY] = acc[A_AY]
+    row[C_R] = state[S_R]
+    row[C_STEER] = state[S_DELTA]
+    row[C_ROLL] = state[S_PHI]
+    row[C_PITCH] = state[S_TH]
+    row[C_HEAVE] = state[S_Z]
+    row[C_S] = s
+    row[C_EY] = offset
+    row[C_VT] = vt
+    row[C_AT] = at
+    row[C_FCMD] = state[S_FCMD]
+    jj, _ = locate(ps, s)
+    row[C_SECTION] = psec[jj]
+    row[C_EPSI] = e_psi
+    for i in range(4):
+        for c in range(N_WHEEL_CH):
+            row[N_CHASSIS + i * N_WHEEL_CH + c] = wq[i, WHEEL_CHANNELS[c]]
+        row[C_OMEGA + i] = state[S_OM + i]

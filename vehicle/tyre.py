@@ -1,0 +1,162 @@
+"""The table tyre: ``tyre_table.nc`` read, checked and packed for the vehicle kernels.
+
+The table holds the steady forces of the road on the tyre (ISO 8855, contact centre) over slip
+ratio, slip angle, vertical load and camber, and the relaxation lengths over load. Inside the
+vehicle loop the slip quantities come from tyre deflection states (first-order lag with the
+relaxation lengths), so nothing divides by speed (:func:`vehicle.kernels.tyre_forces`).
+
+Outside the grid, slip ratio, slip angle and camber are clamped to the edges. Load is handled in
+normalised form: below the lowest and above the highest tabulated load the forces are those of
+the edge load scaled by ``Fz / Fz_edge`` (so a lifting wheel loses its force smoothly and an
+overloaded one keeps its friction coefficient); a wheel off the ground gives no force.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from parrt.inputs import InputError
+from vehicle import kernels
+
+DIMS = ("slip_ratio", "slip_angle", "fz", "camber")
+FORCE_VARIABLES = ("Fx", "Fy", "Mz")
+RELAXATION_VARIABLES = ("relaxation_length_lateral", "relaxation_length_longitudinal")
+
+
+@dataclass(frozen=True, eq=False)
+class TableTyre:
+    """A tyre table packed for the kernels.
+
+    Attributes
+    ----------
+    slip_ratio, slip_angle, fz, camber : numpy.ndarray
+        Strictly increasing grids [-, rad, N, rad].
+    values : numpy.ndarray
+        ``(n_slip_ratio, n_slip_angle, n_fz, n_camber, 3)``: Fx [N], Fy [N], Mz [N m].
+    sigma_lateral, sigma_longitudinal : numpy.ndarray
+        Relaxation lengths over ``fz`` [m].
+    source : str
+        Where the table came from (file name or description).
+    """
+
+    slip_ratio: np.ndarray
+    slip_angle: np.ndarray
+    fz: np.ndarray
+    camber: np.ndarray
+    values: np.ndarray
+    sigma_lateral: np.ndarray
+    sigma_longitudinal: np.ndarray
+    source: str = ""
+
+    @classmethod
+    def from_dataset(cls, ds, *, source: str = "") -> TableTyre:
+        """Check and pack an xarray Dataset in the layout of ``tyre_table.nc``.
+
+        Raises
+        ------
+        InputError
+            When a variable or dimension is missing, a grid is not increasing, or values are
+            not finite.
+        """
+        where = source or None
+        for name in (*FORCE_VARIABLES, *RELAXATION_VARIABLES):
+            if name not in ds:
+                raise InputError(f"tyre table has no variable '{name}'", file=where,
+                                 expected="Fx, Fy, Mz over " + ", ".join(DIMS)
+                                 + " and relaxation lengths over fz")
+        for name in FORCE_VARIABLES:
+            if tuple(ds[name].dims) != DIMS:
+                raise InputError(f"tyre table variable '{name}' has dims {ds[name].dims}",
+                                 file=where, expected=f"dims {DIMS} in that order")
+        for name in RELAXATION_VARIABLES:
+            if tuple(ds[name].dims) != ("fz",):
+                raise InputError(f"tyre table variable '{name}' has dims {ds[name].dims}",
+                                 file=where, expected="dims ('fz',)")
+        grids = {}
+        for dim in DIMS:
+            grid = np.asarray(ds[dim].values, dtype=float)
+            if grid.size < 2 or not np.all(np.isfinite(grid)) or np.any(np.diff(grid) <= 0.0):
+                raise InputError(f"tyre table grid '{dim}' is not strictly increasing",
+                                 file=where, expected="at least two increasing finite values")
+            grids[dim] = grid
+        if grids["fz"][0] <= 0.0:
+            raise InputError("tyre table load grid starts at or below 0 N", file=where,
+                             expected="fz > 0 N")
+        values = np.stack([np.asarray(ds[n].values, dtype=float) for n in FORCE_VARIABLES],
+                          axis=-1)
+        sigmas = [np.asarray(ds[n].values, dtype=float) for n in RELAXATION_VARIABLES]
+        if not np.all(np.isfinite(values)):
+            raise InputError("tyre table has non-finite forces", file=where,
+                             expected="finite Fx, Fy, Mz everywhere")
+        for name, sigma in zip(RELAXATION_VARIABLES, sigmas, strict=True):
+            if not np.all(np.isfinite(sigma)) or np.any(sigma <= 0.0):
+                raise InputError(f"tyre table '{name}' is not positive", file=where,
+                                 expected="relaxation lengths > 0 m")
+        return cls(grids["slip_ratio"], grids["slip_angle"], grids["fz"], grids["camber"],
+                   np.ascontiguousarray(values), sigmas[0], sigmas[1], source)
+
+    @classmethod
+    def load(cls, path: str | Path) -> TableTyre:
+        """Read ``tyre_table.nc`` (netCDF) and pack it."""
+        import xarray as xr
+
+        path = Path(path)
+        if not path.is_file():
+            raise InputError("tyre table file not found", file=path,
+                             expected="a netCDF file written by the tyre test rig")
+        try:
+            with xr.open_dataset(path) as ds:
+                ds.load()
+                return cls.from_dataset(ds, source=str(path))
+        except (OSError, ValueError) as exc:
+            if isinstance(exc, InputError):
+                raise
+            raise InputError(f"cannot read tyre table: {exc}", file=path,
+                             expected="a netCDF file") from exc
+
+    def forces(self, slip_ratio: float, slip_angle: float, fz: float, camber: float
+               ) -> tuple[float, float, float]:
+        """Steady Fx [N], Fy [N], Mz [N m] at one operating point (table lookup)."""
+        out = kernels.table_lookup(self.slip_ratio, self.slip_angle, self.fz, self.camber,
+                                   self.values, float(slip_ratio), float(slip_angle), float(fz),
+                                   float(camber))
+        return float(out[0]), float(out[1]), float(out[2])
+
+    def relaxation(self, fz: float) -> tuple[float, float]:
+        """Lateral and longitudinal relaxation lengths [m] at load ``fz`` [N] (clamped)."""
+        return (float(np.interp(fz, self.fz, self.sigma_lateral)),
+                float(np.interp(fz, self.fz, self.sigma_longitudinal)))
+
+    def cornering_stiffness(self, fz: float, camber: float = 0.0, step: float = 1e-3) -> float:
+        """``-dFy/dalpha`` at zero slip [N/rad] (central difference on the table)."""
+        plus = self.forces(0.0, step, fz, camber)[1]
+        minus = self.forces(0.0, -step, fz, camber)[1]
+        return -(plus - minus) / (2.0 * step)
+
+    def camber_stiffness(self, fz: float, step: float = 1e-3) -> float:
+        """``-dFy/dgamma`` at zero slip [N/rad]."""
+        plus = self.forces(0.0, 0.0, fz, step)[1]
+        minus = self.forces(0.0, 0.0, fz, -step)[1]
+        return -(plus - minus) / (2.0 * step)
+
+    def pneumatic_trail(self, fz: float, step: float = 1e-3) -> float:
+        """``-Mz/Fy`` at a small slip angle [m]."""
+        _, fy, mz = self.forces(0.0, step, fz, 0.0)
+        return -mz / fy if fy != 0.0 else 0.0
+
+    def peak_lateral(self, fz: float, slip_ratio: float = 0.0) -> float:
+        """Largest ``|Fy|`` over the slip-angle grid at ``fz`` [N] (camber 0)."""
+        return max(abs(self.forces(slip_ratio, a, fz, 0.0)[1]) for a in self._fine(self.slip_angle))
+
+    def peak_longitudinal(self, fz: float, sign: float = 1.0) -> float:
+        """Largest ``|Fx|`` over driving (``sign`` > 0) or braking slip ratios at ``fz`` [N]."""
+        grid = self._fine(self.slip_ratio)
+        grid = grid[grid * sign >= 0.0]
+        return max(abs(self.forces(k, 0.0, fz, 0.0)[0]) for k in grid)
+
+    @staticmethod
+    def _fine(grid: np.ndarray) -> np.ndarray:
+        return np.linspace(grid[0], grid[-1], 4 * grid.size - 3)
