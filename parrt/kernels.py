@@ -113,51 +113,125 @@ def static_friction(code, params, pressure):
     return static_coefficient(code, params, pressure_factor(code, params, pressure))
 
 
+# friction tables span sliding speeds from 1e-12 to 300 m/s in steps of 0.005 in ln(speed)
+TABLE_LOG_SPEED_MIN = np.log(1e-12)
+TABLE_LOG_SPEED_MAX = np.log(300.0)
+TABLE_LOG_SPEED_STEP = 0.005
+
+
 @njit(cache=True)
-def sliding_speed(code, params, factor, normal_force, admittance, drive):
+def friction_table(code, params):
+    """Tabulate the speed shape of a friction law in ``z = ln(speed)`` for the Newton solve.
+
+    Savkoor and Huemer both factor as ``mu = pressure_factor(p) * shape(v)``; the table holds
+    ``shape`` and ``d shape / dz`` at nodes of ``z``, row 0 holding the first node and the
+    spacing. Cubic Hermite interpolation of it (:func:`tabulated_coefficient`) reproduces the
+    law to about 1e-13 relative and spares two transcendental functions per iteration.
+    """
+    n = int(round((TABLE_LOG_SPEED_MAX - TABLE_LOG_SPEED_MIN) / TABLE_LOG_SPEED_STEP)) + 1
+    table = np.zeros((n + 1, 2))
+    table[0, 0] = TABLE_LOG_SPEED_MIN
+    table[0, 1] = TABLE_LOG_SPEED_STEP
+    for k in range(n):
+        z = TABLE_LOG_SPEED_MIN + k * TABLE_LOG_SPEED_STEP
+        speed = np.exp(z)
+        mu, dmu = speed_coefficient(code, params, 1.0, speed)
+        table[k + 1, 0] = mu
+        table[k + 1, 1] = dmu * speed
+    return table
+
+
+@njit(cache=True)
+def tabulated_coefficient(table, factor, z):
+    """Friction coefficient at ``speed = exp(z)`` and its derivative in z, from the table."""
+    z0 = table[0, 0]
+    dz = table[0, 1]
+    n = table.shape[0] - 1
+    position = (z - z0) / dz
+    if position <= 0.0:
+        return factor * table[1, 0], 0.0
+    if position >= n - 1:
+        return factor * table[n, 0], 0.0
+    k = int(position)
+    t = position - k
+    t2 = t * t
+    t3 = t2 * t
+    f0 = table[k + 1, 0]
+    d0 = table[k + 1, 1] * dz
+    f1 = table[k + 2, 0]
+    d1 = table[k + 2, 1] * dz
+    value = (2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * d0 + (3 * t2 - 2 * t3) * f1 + (
+        t3 - t2) * d1
+    slope = ((6 * t2 - 6 * t) * f0 + (3 * t2 - 4 * t + 1) * d0 + (6 * t - 6 * t2) * f1
+             + (3 * t2 - 2 * t) * d1) / dz
+    return factor * value, factor * slope
+
+
+@njit(cache=True)
+def sliding_speed(code, params, table, factor, normal_force, admittance, drive, guess):
     """Solve ``admittance * s + mu_d(p, s) * normal_force = drive`` for the sliding speed s.
 
     Newton in ``z = ln s`` (rubber friction laws are smooth in the logarithm of speed) from the
-    speed the static coefficient alone would give, kept by bisection inside the bracket
-    ``(s_hi e^-60, s_hi]`` with ``s_hi = drive/admittance``, which holds a root whenever the
-    brush slides (``drive`` exceeds the static limit). Deterministic, so the numpy twin finds
-    the same root.
+    brush's previous sliding speed, or else from the speed the static coefficient alone would
+    give, kept by bisection inside the bracket ``(s_hi e^-60, s_hi]`` with
+    ``s_hi = drive/admittance``, which holds a root whenever the brush slides (``drive`` exceeds
+    the static limit). Deterministic, so the numpy twin finds the same root.
 
     Parameters
     ----------
+    table : float64[:, 2]
+        :func:`friction_table` of the law.
     factor : float
         :func:`pressure_factor` at the brush's pressure.
+    guess : float
+        Previous sliding speed of the brush [m/s], 0 if it was sticking.
 
     Returns
     -------
-    float
-        Sliding speed [m/s].
+    (float, float)
+        Sliding speed [m/s] and the friction coefficient at it [-].
     """
     if code == 3 or code == 0:
         mu, _ = speed_coefficient(code, params, factor, 1.0)
-        return max((drive - mu * normal_force) / admittance, 0.0)
+        return max((drive - mu * normal_force) / admittance, 0.0), mu
     hi = np.log(drive / admittance)
     lo = hi - 60.0
     z = hi - 1.0
     start = drive - static_coefficient(code, params, factor) * normal_force
-    if start > 0.0:
-        z = min(max(np.log(start / admittance), lo + 1.0), hi)
+    if guess > 0.0:
+        z = np.log(guess)
+    elif start > 0.0:
+        z = np.log(start / admittance)
+    z = min(max(z, lo + 1.0), hi)
     for _ in range(100):
-        s = np.exp(z)
-        mu, dmu = speed_coefficient(code, params, factor, s)
-        g = admittance * s + mu * normal_force - drive
+        speed = np.exp(z)
+        mu, dmu_dz = tabulated_coefficient(table, factor, z)
+        g = admittance * speed + mu * normal_force - drive
         if g > 0.0:
             hi = z
         else:
             lo = z
-        slope = (admittance + dmu * normal_force) * s
+        slope = admittance * speed + dmu_dz * normal_force
         z_new = z - g / slope if slope > 0.0 else lo - 1.0
         if not (lo < z_new < hi):
             z_new = 0.5 * (lo + hi)
-        if abs(z_new - z) <= 1e-10:
-            return np.exp(z_new)
+        if abs(z_new - z) <= 3e-6:
+            # quadratic convergence: the step just taken leaves an error below 1e-11, and the
+            # coefficient moved with it to the same order
+            return np.exp(z_new), mu + dmu_dz * (z_new - z)
         z = z_new
-    return np.exp(z)
+    mu, _ = tabulated_coefficient(table, factor, z)
+    return np.exp(z), mu
+
+
+@njit(cache=True)
+def pressure_factor_grid(code, params, pressure_grid, land_ratio):
+    """:func:`pressure_factor` at every node of a footprint grid (rubber pressure)."""
+    out = np.empty_like(pressure_grid)
+    for k in range(pressure_grid.shape[0]):
+        for j in range(pressure_grid.shape[1]):
+            out[k, j] = pressure_factor(code, params, pressure_grid[k, j] / land_ratio)
+    return out
 
 
 @njit(cache=True)
@@ -207,28 +281,64 @@ UX, UY, VX, VY = 0, 1, 2, 3
 N_KINEMATICS = 4
 # contact flags
 OUT, IN = 0, 1
+# the patch edges, where the pressure changes fastest, are sub-stepped this many times
+EDGE_SUBSTEPS = 4
+
+
+@njit(cache=True)
+def release_brush(kinematics, flags, pass_energy, i, j, k, mass, base_x, base_y):
+    """Take a brush out of the patch; return its elastic and vibration energy [J].
+
+    The released tip rings down on its own damper after exit, so this energy is dissipated.
+    """
+    ux = kinematics[i, j, UX]
+    uy = kinematics[i, j, UY]
+    rx = kinematics[i, j, VX] - base_x
+    ry = kinematics[i, j, VY] - base_y
+    energy = 0.5 * k * (ux * ux + uy * uy) + 0.5 * mass * (rx * rx + ry * ry)
+    for q in range(N_KINEMATICS):
+        kinematics[i, j, q] = 0.0
+    pass_energy[i, j] = 0.0
+    flags[i, j] = OUT
+    return energy
+
+
+@njit(cache=True)
+def nominal_pressure(pressure_grid, grid_x0, grid_dx, pressure_scale, x, j):
+    """Footprint pressure at abscissa x in row j, linearly interpolated [Pa]."""
+    position = (x - grid_x0) / grid_dx
+    k_low = int(np.floor(position))
+    if k_low < 0 or k_low >= pressure_grid.shape[0] - 1:
+        return 0.0
+    frac = position - k_low
+    return pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
+                             + frac * pressure_grid[k_low + 1, j])
 
 
 @njit(cache=True)
 def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
-                     y_position, pressure_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
-                     trail_edge, contact_length, mass, stiffness, damping, area, width, coupling,
-                     slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt, friction_code,
-                     friction_params, wear_code, wear_params, rho, land_ratio, old, slot,
-                     totals):
+                     y_position, pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale,
+                     lead_edge,
+                     trail_edge, contact_length, edge_band, mass, stiffness, damping, area,
+                     width, coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
+                     friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+                     land_ratio, old, slot, totals):
     """Advance every brush in the patch window by one step and sum the contact forces.
 
     Each brush tip (modal mass, shear spring and damper to its base, springs to its neighbours)
     is integrated by backward Euler, L-stable for these stiff, light, nearly critically damped
     elements; it dissipates ``K|du|^2/2 + m|dv|^2/2`` per step, first order in the step and
-    reported as numerical power so the energy balance closes. Stick/slip is a return mapping on the friction disc: with the tip stuck the
-    implicit update gives the force needed to stick; when that exceeds ``mu_s F_n`` the brush
-    slides with ``mu_d(p, s) F_n`` opposite the sliding velocity, the speed ``s`` solving the same
-    implicit update (:func:`sliding_speed`). Neighbour coupling is implicit in the brush's own
-    deflection and explicit (Jacobi, start of step) in its neighbours'. A brush entering the
-    patch starts undeformed with its tip moving with its base and is advanced only for the part
-    of the step since it crossed the edge; a brush leaving releases its elastic and vibration
-    energy (dissipated by its damper after exit) and starts anew.
+    reported as numerical power so the energy balance closes. Neighbour coupling is implicit in the brush's own
+    deflection and explicit (Jacobi, start of step) in its neighbours'. Brushes on the pressure
+    ramps, within ``edge_band`` inside a row's leading or trailing edge, are advanced in
+    ``EDGE_SUBSTEPS`` sub-steps at their own positions: there the friction limit changes within
+    a step, and at the trailing edge the brushes snap back. Stick/slip is a return mapping on the friction disc: with the tip
+    stuck, the implicit update gives the force needed to stick; when that exceeds ``mu_s F_n``
+    the brush slides with ``mu_d(p, s) F_n`` opposite the sliding velocity, the speed ``s``
+    solving the same implicit update (:func:`sliding_speed`). A brush entering the patch starts
+    undeformed with its tip moving with its base and is advanced only for the time since it
+    crossed the edge; a brush leaving releases its elastic and vibration energy
+    (:func:`release_brush`) and starts anew.
 
     Parameters
     ----------
@@ -246,12 +356,16 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
         Lateral positions of the rows [m].
     pressure_grid : float64[n_x, n_y]
         Nominal contact pressure on the footprint grid [Pa].
+    factor_grid : float64[n_x, n_y]
+        :func:`pressure_factor_grid` of the pressure grid.
     grid_x0, grid_dx : float
         First abscissa and spacing of the footprint grid [m].
     pressure_scale : float
         Multiplies the footprint pressure (current load over footprint load) [-].
     lead_edge, trail_edge, contact_length : float64[n_y]
         Front and rear ends and length of each row's contact [m].
+    edge_band : float
+        Width of the sub-stepped band at each edge [m].
     mass, stiffness, damping, area, width : float64[n_y]
         Per-row brush modal mass [kg], shear stiffness [N/m], damping [N s/m], rubber area [m2]
         and rubber width [m].
@@ -269,6 +383,8 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
         Step [s].
     friction_code, wear_code : int
         Law codes; ``friction_params``, ``wear_params`` their packed parameters.
+    friction_table : float64[:, 2]
+        :func:`friction_table` of the friction law.
     rho, land_ratio : float
         Tread density [kg/m3]; rubber share of the nominal area [-].
     old : float64[n_w, n_y, 2]
@@ -278,12 +394,11 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     totals : float64[N_TOTALS]
         Out: Fx, Fy, Mz, Fz, Mx about the contact centre [N, N m], frictional power, damping
         power [W], energy released at exit [J], wear mass of the step [kg], sliding and contact
-        counts, and the power the belt's motion puts into the brushes [W].
+        counts, the power the belt's motion puts into the brushes and the numerical power [W].
     """
     n_theta = kinematics.shape[0]
     n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
-    n_x = pressure_grid.shape[0]
     coupled = coupling > 0.0
     if coupled:
         for w in range(n_w):
@@ -297,46 +412,29 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     mz = 0.0
     fz = 0.0
     mx = 0.0
-    friction_power = 0.0
-    damping_power = 0.0
+    friction_energy = 0.0
+    damping_energy = 0.0
     exit_energy = 0.0
+    numerical = 0.0
+    input_energy = 0.0
     lost = 0.0
     sliding = 0.0
     contact = 0.0
-    input_power = 0.0
-    numerical = 0.0
     for w in range(n_w):
         i = theta_index[w]
-        x = x_position[w]
-        position = (x - grid_x0) / grid_dx
-        k_low = int(np.floor(position))
-        frac = position - k_low
-        inside = 0 <= k_low < n_x - 1
+        x_end = x_position[w]
         for j in range(n_y):
-            nominal = 0.0
-            if inside:
-                nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
-                                            + frac * pressure_grid[k_low + 1, j])
             y = y_position[j]
-            base_x = slip_x - yaw_rate * y
-            base_y = slip_y + yaw_rate * x
             k = stiffness[j]
-            flag = flags[i, j]
-            if nominal <= 0.0:
-                if flag != OUT:
-                    # the released tip rings down on its own damper after exit
-                    ux = kinematics[i, j, UX]
-                    uy = kinematics[i, j, UY]
-                    rx = kinematics[i, j, VX] - base_x
-                    ry = kinematics[i, j, VY] - base_y
-                    exit_energy += 0.5 * k * (ux * ux + uy * uy) + 0.5 * mass[j] * (
-                        rx * rx + ry * ry)
-                    for q in range(N_KINEMATICS):
-                        kinematics[i, j, q] = 0.0
-                    pass_energy[i, j] = 0.0
-                    flags[i, j] = OUT
-                continue
-            normal_force = nominal * area[j] / land_ratio
+            # on the pressure ramps at both ends the friction limit changes within a step
+            travel = abs(rolling_speed) * dt
+            near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
+                         or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
+            n_sub = EDGE_SUBSTEPS if near_edge else 1
+            h_sub = dt / n_sub
+            covered = 0.0
+            if contact_length[j] > 0.0:
+                covered = (area[j] / width[j]) * travel_speed / contact_length[j]
             k_n = coupling * k
             sum_x = 0.0
             sum_y = 0.0
@@ -357,94 +455,104 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
                         sum_x += old[ww, j, 0]
                         sum_y += old[ww, j, 1]
             k_total = k + n_neighbours * k_n
-            u_x = kinematics[i, j, UX]
-            u_y = kinematics[i, j, UY]
-            v_x = kinematics[i, j, VX]
-            v_y = kinematics[i, j, VY]
-            h = dt
-            if flag == OUT:
-                # entered during this step: only the time since it crossed the edge counts
-                if rolling_speed > 0.0:
-                    h = min(dt, max((lead_edge[j] - x) / rolling_speed, 0.0))
-                elif rolling_speed < 0.0:
-                    h = min(dt, max((trail_edge[j] - x) / rolling_speed, 0.0))
-                h = max(h, 1e-3 * dt)
-                u_x = 0.0
-                u_y = 0.0
-                v_x = base_x
-                v_y = base_y
-                pass_energy[i, j] = 0.0
-            m_h = mass[j] / h
-            viscous = k_total * h + damping[j]
-            admittance = m_h + viscous
-            drive_x = m_h * v_x - k_total * u_x + k_n * sum_x + viscous * base_x
-            drive_y = m_h * v_y - k_total * u_y + k_n * sum_y + viscous * base_y
-            drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
-            factor = pressure_factor(friction_code, friction_params, nominal / land_ratio)
-            limit = static_coefficient(friction_code, friction_params, factor) * normal_force
-            if drive <= limit:
-                new_vx = 0.0
-                new_vy = 0.0
-                force_x = -drive_x
-                force_y = -drive_y
-                speed = 0.0
-                power = 0.0
-            else:
-                speed = sliding_speed(friction_code, friction_params, factor, normal_force,
-                                      admittance, drive)
-                if speed > 0.0:
-                    mu, _ = speed_coefficient(friction_code, friction_params, factor, speed)
+            for sub in range(n_sub):
+                # the brush moves through the patch at the rolling speed within the step
+                x = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
+                base_x = slip_x - yaw_rate * y
+                base_y = slip_y + yaw_rate * x
+                nominal = nominal_pressure(pressure_grid, grid_x0, grid_dx, pressure_scale, x, j)
+                if nominal <= 0.0:
+                    if flags[i, j] != OUT:
+                        exit_energy += release_brush(
+                            kinematics, flags, pass_energy, i, j, k, mass[j], base_x, base_y)
+                    continue
+                normal_force = nominal * area[j] / land_ratio
+                flag = flags[i, j]
+                u_x = kinematics[i, j, UX]
+                u_y = kinematics[i, j, UY]
+                v_x = kinematics[i, j, VX]
+                v_y = kinematics[i, j, VY]
+                h = h_sub
+                if flag == OUT:
+                    # entered during this step: only the time since it crossed the edge counts
+                    if rolling_speed > 0.0:
+                        h = min(h_sub, max((lead_edge[j] - x) / rolling_speed, 0.0))
+                    elif rolling_speed < 0.0:
+                        h = min(h_sub, max((trail_edge[j] - x) / rolling_speed, 0.0))
+                    h = max(h, 1e-3 * h_sub)
+                    u_x = 0.0
+                    u_y = 0.0
+                    v_x = base_x
+                    v_y = base_y
+                    pass_energy[i, j] = 0.0
+                # return mapping: the force that keeps the tip stuck, then the friction disc
+                m_h = mass[j] / h
+                viscous = k_total * h + damping[j]
+                admittance = m_h + viscous
+                drive_x = m_h * v_x - k_total * u_x + k_n * sum_x + viscous * base_x
+                drive_y = m_h * v_y - k_total * u_y + k_n * sum_y + viscous * base_y
+                drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
+                factor = nominal_pressure(factor_grid, grid_x0, grid_dx, 1.0, x, j)
+                limit = static_coefficient(friction_code, friction_params, factor) * normal_force
+                if drive <= limit:
+                    new_vx = 0.0
+                    new_vy = 0.0
+                    force_x = -drive_x
+                    force_y = -drive_y
+                    speed = 0.0
+                    power = 0.0
                 else:
-                    mu = static_coefficient(friction_code, friction_params, factor)
-                new_vx = speed * drive_x / drive
-                new_vy = speed * drive_y / drive
-                force_x = -mu * normal_force * drive_x / drive
-                force_y = -mu * normal_force * drive_y / drive
-                power = mu * normal_force * speed
-                sliding += 1.0
-            rate_x = new_vx - base_x
-            rate_y = new_vy - base_y
-            # what backward Euler dissipates on this brush in this step (energy bookkeeping)
-            numerical += 0.5 * k_total * h * h * (rate_x * rate_x + rate_y * rate_y) + 0.5 * mass[
-                j] * ((new_vx - v_x) ** 2 + (new_vy - v_y) ** 2)
-            kinematics[i, j, UX] = u_x + h * rate_x
-            kinematics[i, j, UY] = u_y + h * rate_y
-            kinematics[i, j, VX] = new_vx
-            kinematics[i, j, VY] = new_vy
-            flags[i, j] = IN
-            pass_energy[i, j] += power * h
-            covered = 0.0
-            if contact_length[j] > 0.0:
-                covered = (area[j] / width[j]) * travel_speed / contact_length[j]
-            dm = wear_mass_increment(wear_code, wear_params, power, normal_force, area[j],
-                                     width[j], speed, covered, pass_energy[i, j], rho, h)
-            wear_mass[i, j] += dm
-            share = h / dt  # a brush that entered mid-step acts for part of it
-            fx += force_x * share
-            fy += force_y * share
-            mz += (x * force_y - y * force_x) * share
-            fz += normal_force * share
-            mx += y * normal_force * share
-            friction_power += power * share
-            damping_power += damping[j] * (rate_x * rate_x + rate_y * rate_y) * share
-            input_power -= (force_x * base_x + force_y * base_y) * share
-            lost += dm
-            contact += 1.0
+                    guess = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
+                    speed, mu = sliding_speed(friction_code, friction_params, friction_table,
+                                              factor, normal_force, admittance, drive, guess)
+                    along_x = drive_x / drive
+                    along_y = drive_y / drive
+                    new_vx = speed * along_x
+                    new_vy = speed * along_y
+                    force_x = -mu * normal_force * along_x
+                    force_y = -mu * normal_force * along_y
+                    power = mu * normal_force * speed
+                    sliding += h
+                rate_x = new_vx - base_x
+                rate_y = new_vy - base_y
+                rate2 = rate_x * rate_x + rate_y * rate_y
+                # what backward Euler dissipates on this brush in this step (bookkeeping)
+                numerical += 0.5 * k_total * h * h * rate2 + 0.5 * mass[j] * (
+                    (new_vx - v_x) ** 2 + (new_vy - v_y) ** 2)
+                kinematics[i, j, UX] = u_x + h * rate_x
+                kinematics[i, j, UY] = u_y + h * rate_y
+                kinematics[i, j, VX] = new_vx
+                kinematics[i, j, VY] = new_vy
+                flags[i, j] = IN
+                pass_energy[i, j] += power * h
+                dm = wear_mass_increment(wear_code, wear_params, power, normal_force, area[j],
+                                         width[j], speed, covered, pass_energy[i, j], rho, h)
+                wear_mass[i, j] += dm
+                fx += force_x * h
+                fy += force_y * h
+                mz += (x * force_y - y * force_x) * h
+                fz += normal_force * h
+                mx += y * normal_force * h
+                friction_energy += power * h
+                damping_energy += damping[j] * rate2 * h
+                input_energy -= (force_x * base_x + force_y * base_y) * h
+                lost += dm
+                contact += h
     if coupled:
         for w in range(n_w):
             slot[theta_index[w]] = -1
-    totals[TOTAL_FX] = fx
-    totals[TOTAL_FY] = fy
-    totals[TOTAL_MZ] = mz
-    totals[TOTAL_FZ] = fz
-    totals[TOTAL_MX] = mx
-    totals[TOTAL_FRICTION_POWER] = friction_power
-    totals[TOTAL_DAMPING_POWER] = damping_power
+    totals[TOTAL_FX] = fx / dt
+    totals[TOTAL_FY] = fy / dt
+    totals[TOTAL_MZ] = mz / dt
+    totals[TOTAL_FZ] = fz / dt
+    totals[TOTAL_MX] = mx / dt
+    totals[TOTAL_FRICTION_POWER] = friction_energy / dt
+    totals[TOTAL_DAMPING_POWER] = damping_energy / dt
     totals[TOTAL_EXIT_ENERGY] = exit_energy
     totals[TOTAL_WEAR_MASS] = lost
-    totals[TOTAL_SLIDING] = sliding
-    totals[TOTAL_CONTACT] = contact
-    totals[TOTAL_INPUT_POWER] = input_power
+    totals[TOTAL_SLIDING] = sliding / dt
+    totals[TOTAL_CONTACT] = contact / dt
+    totals[TOTAL_INPUT_POWER] = input_energy / dt
     totals[TOTAL_NUMERICAL_POWER] = numerical / dt
 
 
@@ -501,10 +609,11 @@ N_STRUCTURE = 9
 
 
 @njit(cache=True)
-def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position, pressure_grid, grid_x0, grid_dx, pressure_scale,
-                 lead_edge, trail_edge, contact_length, mass, stiffness, damping, area, width,
-                 coupling, friction_code, friction_params, wear_code, wear_params, rho,
-                 land_ratio, window_half_length, rolling_radius, hub_vx, hub_vy, hub_spin,
+def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position,
+                 pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
+                 contact_length, edge_band, mass, stiffness, damping, area, width,
+                 coupling, friction_code, friction_params, friction_table, wear_code,
+                 wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx, hub_vy, hub_spin,
                  camber, rigid, displacement, velocity, acceleration, mass_matrix,
                  damping_matrix, effective_inverse, totals_record, state_record):
     """Advance the tyre on imposed hub motion by ``n_steps`` steps of ``dt``.
@@ -517,6 +626,8 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
     ----------
     rotation : float64[1]
         Spin angle of the belt [rad]; updated.
+    edge_band : float
+        Width of the sub-stepped band at the patch edges [m].
     window_half_length : float
         Brushes with ``|x|`` below this are examined for contact [m].
     rolling_radius : float
@@ -581,10 +692,11 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         travel = np.sqrt(hub_vx * hub_vx + hub_vy * hub_vy)
         brush_layer_step(
             kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
-            pressure_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
-            contact_length, mass, stiffness, damping, area, width, coupling, slip_x, slip_y,
-            yaw_rate, rolling_speed, travel, dt, friction_code, friction_params, wear_code,
-            wear_params, rho, land_ratio, old, slot, totals)
+            pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
+            contact_length, edge_band, mass, stiffness, damping, area, width, coupling, slip_x,
+            slip_y,
+            yaw_rate, rolling_speed, travel, dt, friction_code, friction_params,
+            friction_table, wear_code, wear_params, rho, land_ratio, old, slot, totals)
         for t in range(N_TOTALS):
             totals_record[step, t] = totals[t]
         if not rigid:

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from parrt import kernels
 from parrt.footprint import FOOTPRINT_MODELS, Footprint, Foundation, roll_stiffness, solve_footprint
 from parrt.friction import FRICTION_LAWS
 from parrt.grid import BrushGrid, build_grid
@@ -100,10 +101,13 @@ class TyreModel:
         wear = WEAR_LAWS.get(tyre.wear.name)
         self.friction_code = friction.code
         self.friction_params = friction.pack(tyre.friction.values)
+        self.friction_table = kernels.friction_table(self.friction_code, self.friction_params)
         self.wear_code = wear.code
         self.wear_params = wear.pack(tyre.wear.values)
         FOOTPRINT_MODELS.get(tyre.footprint.name)
         self._footprints: dict[tuple[float, float, bytes], Footprint] = {}
+        self._factor_key: int | None = None
+        self._factor = np.zeros((0, 0))
 
     @property
     def rho(self) -> float:
@@ -149,6 +153,16 @@ class TyreModel:
         foundation_roll = roll_stiffness(flat, modulus, self.grid.y_centres, self.grid.y_widths)
         residual = scaled_elements(self.tyre, fz)["K_rc"]
         return ring_tilt * residual / (residual + foundation_roll)
+
+    def factor_grid(self, footprint: Footprint) -> np.ndarray:
+        """Pressure factor of the friction law at every node of a footprint."""
+        key = id(footprint)
+        if self._factor_key != key:
+            self._factor_key = key
+            self._factor = kernels.pressure_factor_grid(
+                self.friction_code, self.friction_params, footprint.pressure,
+                self.tyre.values["land_ratio"])
+        return self._factor
 
     def new_state(self) -> TyreState:
         """Undeformed, unworn state."""

@@ -42,7 +42,7 @@ from parrt.kernels import (
 )
 from parrt.model import TyreModel, TyreState
 
-STEPS_PER_PITCH = 8  # default time resolution: eight steps while a brush moves one pitch
+STEPS_PER_PITCH = 2  # default time resolution: two steps while a brush moves one pitch
 MAX_STEP = 2e-4  # s: at low speed the structure, not the pitch, limits the step
 
 
@@ -161,11 +161,34 @@ class SteadyResult:
     state: TyreState
 
 
-def time_step(model: TyreModel, speed: float, steps_per_pitch: int = STEPS_PER_PITCH) -> float:
-    """Step [s] that moves a brush ``1/steps_per_pitch`` of a pitch, at most ``MAX_STEP``."""
-    if speed <= 0.0:
+def time_step(model: TyreModel, condition: RigCondition,
+              steps_per_pitch: int = STEPS_PER_PITCH) -> float:
+    """Step [s] in which the belt moves ``1/steps_per_pitch`` of a brush pitch, at most
+    ``MAX_STEP``.
+
+    A whole number of steps per pitch makes the steady state exactly periodic in steps, so
+    averages over whole pitches carry no phase error.
+    """
+    radius = model.rolling_radius(condition.fz)
+    rolling = abs(condition.spin(radius)) * radius
+    if rolling <= 0.0:
         return MAX_STEP / steps_per_pitch
-    return min(model.grid.pitch / (steps_per_pitch * speed), MAX_STEP)
+    patch_pitch = radius * 2.0 * math.pi / model.grid.n_theta
+    return min(patch_pitch / (steps_per_pitch * rolling), MAX_STEP)
+
+
+def patch_pitch_steps(model: TyreModel, condition: RigCondition, dt: float) -> float:
+    """Steps a brush takes to move one pitch through the patch."""
+    radius = model.rolling_radius(condition.fz)
+    rolling = max(abs(condition.spin(radius)) * radius, 1e-12)
+    return radius * 2.0 * math.pi / model.grid.n_theta / (rolling * dt)
+
+
+def edge_band(model: TyreModel) -> float:
+    """Width of the sub-stepped band inside each patch edge [m]: the pressure ramp, twice the
+    tread depth over which the tread spreads the belt's edge load (:func:`parrt.footprint.taper`).
+    """
+    return 2.0 * model.tyre.values["tread_depth"]
 
 
 def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_steps: int,
@@ -180,11 +203,13 @@ def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_step
     states = np.zeros((n_steps, N_STRUCTURE))
     kernels.advance_tyre(
         n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
-        state.wear_mass, grid.y_centres, footprint.pressure, footprint.x0,
-        footprint.dx, 1.0, footprint.lead, footprint.trail, footprint.length, grid.mass,
+        state.wear_mass, grid.y_centres, footprint.pressure,
+        model.factor_grid(footprint), footprint.x0,
+        footprint.dx, 1.0, footprint.lead, footprint.trail, footprint.length,
+        edge_band(model), grid.mass,
         grid.stiffness, grid.damping, grid.area, grid.width,
         model.tyre.values["neighbour_coupling"], model.friction_code, model.friction_params,
-        model.wear_code, model.wear_params, model.rho, model.tyre.values["land_ratio"],
+        model.friction_table, model.wear_code, model.wear_params, model.rho, model.tyre.values["land_ratio"],
         -footprint.x0, radius, hub_vx, hub_vy, spin, condition.camber + ring_tilt, rigid,
         state.displacement, state.velocity, state.acceleration, structure.mass,
         structure.damping, structure.effective_inverse(dt), totals, states)
@@ -223,7 +248,7 @@ def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
     chunk
         The footprint follows the ring's camber every ``chunk`` seconds.
     """
-    dt = time_step(model, condition.speed) if dt is None else dt
+    dt = time_step(model, condition) if dt is None else dt
     if state is None:
         state = model.new_state()
         if not rigid:
@@ -267,13 +292,13 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
     to its static deflection under those forces; the plate yaw, the only structural quantity
     that changes the slip the brushes see, is iterated by secant steps to ``tolerance`` [rad].
     """
-    dt = time_step(model, condition.speed) if dt is None else dt
+    dt = time_step(model, condition) if dt is None else dt
     state = model.new_state() if state is None else state
     rolling = max(condition.hub_velocity[0] * (1.0 + condition.slip_ratio), 1e-9)
     footprint = model.footprint(condition.fz, condition.camber)
     transit = (footprint.length.max() + 2 * model.grid.pitch) / rolling
     settle_steps = max(int(math.ceil(passes * transit / dt)), 1)
-    pitch_steps = model.grid.pitch / (rolling * dt)
+    pitch_steps = patch_pitch_steps(model, condition, dt)
     window_steps = max(int(round(window_pitches * pitch_steps)), 1)
     spin = condition.spin(model.rolling_radius(condition.fz))
     structure = model.structure(condition.fz, spin)
@@ -348,7 +373,7 @@ def step_response(model: TyreModel, base: RigCondition, stepped: RigCondition, *
     (float, RigRun, float)
         Relaxation length [m], the run, and the steady final value of the chosen total.
     """
-    dt = time_step(model, base.speed) if dt is None else dt
+    dt = time_step(model, base) if dt is None else dt
     start = steady_state(model, base, dt=dt)
     final = steady_state(model, stepped, state=start.state.copy(), dt=dt)
     final_value = {TOTAL_FY: final.fy, TOTAL_FX: final.fx, TOTAL_MZ: final.mz}[column]

@@ -40,6 +40,8 @@ DRIVER_PARAMETERS: tuple[Parameter, ...] = (
               "(anticipates the actuator lag)", _SRC),
     Parameter("path_error_limit", "m", 0.1, 20.0, "the run stops when the centre of gravity "
               "is further than this from the path", _SRC),
+    Parameter("planning_margin", "1", 0.5, 1.0, "share of the car's quasi-static capability "
+              "the driver plans on where the track's target asks for more", _SRC),
     Parameter("hold_brake", "1", 0.0, 1.0, "brake pedal share held once stopped at the end",
               _SRC),
 )

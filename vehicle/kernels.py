@@ -445,9 +445,10 @@ def simulate(state, vp, dp, kg, ag, zg, cg, values, sgz, sgy, sgx, ps, px, py, p
 
     Returns
     -------
-    (int, int, float, float, float)
-        Status (OK, NOT_FINITE, LEFT_PATH, TIMEOUT), rows written, time [s], arc length at the
-        end [m] and the time the car came to rest at the end of the path (-1 if it did not) [s].
+    (int, int, float, float, float, float)
+        Status (OK, NOT_FINITE, LEFT_PATH, TIMEOUT), rows written, time [s], arc length [m] and
+        path offset [m] at the end, and the time the car came to rest at the end of the path
+        (-1 if it did not) [s].
     """
     wq = np.zeros((4, N_WQ))
     acc = np.zeros(N_ACC)
@@ -458,6 +459,7 @@ def simulate(state, vp, dp, kg, ag, zg, cg, values, sgz, sgy, sgx, ps, px, py, p
     t_stop = -1.0
     hold = False
     s = 0.0
+    offset = 0.0
     for k in range(n_steps + 1):
         t = k * dt
         steer_des, force_des, j, s, offset, e_psi, vt, at = driver(state, ps, px, py, ph, pv2,
@@ -478,17 +480,17 @@ def simulate(state, vp, dp, kg, ag, zg, cg, values, sgz, sgy, sgx, ps, px, py, p
         if not (np.isfinite(state[S_U]) and np.isfinite(state[S_R])
                 and np.isfinite(state[S_PHI]) and np.isfinite(acc[A_RD])
                 and abs(state[S_PHI]) < 0.5):
-            return NOT_FINITE, rows, t, s, t_stop
+            return NOT_FINITE, rows, t, s, offset, t_stop
         if abs(offset) > dp[DP_PATH_LIMIT] and s < s_end:
-            return LEFT_PATH, rows, t, s, t_stop
+            return LEFT_PATH, rows, t, s, offset, t_stop
         if hold and t - t_stop >= hold_time:
-            return OK, rows, t, s, t_stop
+            return OK, rows, t, s, offset, t_stop
         advance(state, wq, acc, vp, dt)
         state[S_DELTA] += dt / dp[DP_STEER_LAG] * (steer_des - state[S_DELTA])
         state[S_FCMD] += dt / dp[DP_LONG_LAG] * (force_des - state[S_FCMD])
         if not saturated:
             state[S_IV] += dt * (vt - state[S_U])
-    return TIMEOUT, rows, n_steps * dt, s, t_stop
+    return TIMEOUT, rows, n_steps * dt, s, offset, t_stop
 
 
 @njit(cache=True)
