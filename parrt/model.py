@@ -122,6 +122,12 @@ class TyreModel:
         """Effective rolling radius [m]: unloaded radius less a third of the deflection."""
         return self.tyre.values["unloaded_radius"] - fz / self.vertical_stiffness() / 3.0
 
+    def patch_compression(self, fz: float) -> float:
+        """Circumferential compression of the tread in the patch [-]: the belt carries the
+        brushes through it at the rolling radius, so their pitch there is ``r_e/R0`` of the
+        free pitch, and so is the road area each one covers."""
+        return self.rolling_radius(fz) / self.tyre.values["unloaded_radius"]
+
     def structure(self, fz: float, spin: float) -> Structure:
         """Ring and plate matrices at load ``fz`` [N] and spin [rad/s]."""
         return build_structure(self.tyre, fz, spin)

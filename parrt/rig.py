@@ -42,7 +42,7 @@ from parrt.kernels import (
 )
 from parrt.model import TyreModel, TyreState
 
-STEPS_PER_PITCH = 2  # default time resolution: two steps while a brush moves one pitch
+STEPS_PER_PITCH = 4  # default time resolution: four steps while a brush moves one pitch
 MAX_STEP = 2e-4  # s: at low speed the structure, not the pitch, limits the step
 
 
@@ -119,8 +119,13 @@ class RigRun:
     dt: float
 
     def column(self, index: int) -> np.ndarray:
-        """One of the totals over time."""
+        """One of the totals over time (forces in the plate's axes)."""
         return self.totals[:, index]
+
+    def wheel_forces(self) -> tuple[np.ndarray, np.ndarray]:
+        """Fx, Fy over time in the wheel's ISO axes [N] (the plate may be yawed)."""
+        return to_wheel_frame(self.totals[:, TOTAL_FX], self.totals[:, TOTAL_FY],
+                              self.structure[:, PLATE_YAW])
 
 
 @dataclass(frozen=True)
@@ -130,7 +135,7 @@ class SteadyResult:
     Attributes
     ----------
     fx, fy, mz : float
-        Longitudinal and lateral force [N], aligning moment [N m].
+        Longitudinal and lateral force in the wheel's axes [N], aligning moment [N m].
     friction_power, damping_power, exit_power, input_power : float
         Frictional power, brush damper power, elastic energy released at the trailing edge per
         second, and power put in by the motion of the belt over the road [W].
@@ -207,7 +212,8 @@ def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_step
         model.factor_grid(footprint), footprint.x0,
         footprint.dx, 1.0, footprint.lead, footprint.trail, footprint.length,
         edge_band(model), grid.mass,
-        grid.stiffness, grid.damping, grid.area, grid.width,
+        grid.stiffness, grid.damping, grid.area * model.patch_compression(condition.fz),
+        grid.width,
         model.tyre.values["neighbour_coupling"], model.friction_code, model.friction_params,
         model.friction_table, model.wear_code, model.wear_params, model.rho, model.tyre.values["land_ratio"],
         -footprint.x0, radius, hub_vx, hub_vy, spin, condition.camber + ring_tilt, rigid,
@@ -268,6 +274,12 @@ def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
         done += n
     time = dt * np.arange(1, n_total + 1)
     return RigRun(time, np.concatenate(totals), np.concatenate(states), state, dt)
+
+
+def to_wheel_frame(fx_plate, fy_plate, plate_yaw):
+    """Rotate contact forces from the (yawed) plate's axes to the wheel's (ISO W) axes."""
+    cos_yaw, sin_yaw = np.cos(plate_yaw), np.sin(plate_yaw)
+    return (fx_plate * cos_yaw - fy_plate * sin_yaw, fx_plate * sin_yaw + fy_plate * cos_yaw)
 
 
 def _structure_force(totals: np.ndarray) -> np.ndarray:
@@ -333,8 +345,9 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
             mean, target = evaluate(displacement, False)
         state.displacement[:] = target
     contact = max(mean[TOTAL_CONTACT], 1.0)
+    fx, fy = to_wheel_frame(mean[TOTAL_FX], mean[TOTAL_FY], float(state.displacement[PLATE_YAW]))
     return SteadyResult(
-        fx=float(mean[TOTAL_FX]), fy=float(mean[TOTAL_FY]), mz=float(mean[TOTAL_MZ]),
+        fx=float(fx), fy=float(fy), mz=float(mean[TOTAL_MZ]),
         friction_power=float(mean[TOTAL_FRICTION_POWER]),
         damping_power=float(mean[TOTAL_DAMPING_POWER]),
         exit_power=float(mean[TOTAL_EXIT_ENERGY] / dt),
@@ -381,7 +394,9 @@ def step_response(model: TyreModel, base: RigCondition, stepped: RigCondition, *
     duration = duration if duration is not None else 4.0 / max(base.speed, 1.0)
     run = simulate(model, stepped, duration, dt=dt, state=state)
     initial_value = {TOTAL_FY: start.fy, TOTAL_FX: start.fx, TOTAL_MZ: start.mz}[column]
-    response = run.column(column) - initial_value
+    fx, fy = run.wheel_forces()
+    series = {TOTAL_FY: fy, TOTAL_FX: fx, TOTAL_MZ: run.column(TOTAL_MZ)}[column]
+    response = series - initial_value
     length = relaxation_length(run.time, response, final_value - initial_value, base.speed)
     return length, run, final_value
 

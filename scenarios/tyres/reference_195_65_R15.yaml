@@ -10,19 +10,19 @@ name: reference 195/65 R15
 structure:
   # hub-belt (sidewall) elements: in-plane and out-of-plane rigid-ring identifications of
   # passenger tyres (Zegelaar 1998, Maurice 2000) are 3e5-1.5e6 N/m laterally/longitudinally.
-  K_sy: 3.0e5        # N/m; with K_sc and K_rx gives ~1.8e5 N/m lateral carcass stiffness at the contact
+  K_sy: 2.2e5        # N/m; with K_sc and K_rx gives ~1.45e5 N/m lateral carcass stiffness at the contact
   K_sx: 1.2e6        # N/m; with K_st and K_rx gives ~4.6e5 N/m longitudinal carcass stiffness
   K_sc: 5.0e4        # N m/rad; ring roll: lateral compliance R^2/K_sc about 40 % of the total
   K_st: 1.0e5        # N m/rad; ring torsion: longitudinal compliance R^2/K_st ~ 1e-6 m/N
   K_sz: 7.6e5        # N/m; sidewall vertical, in series with K_rz gives 2.15e5 N/m
-  K_sw: 4.0e3        # N m/rad; hub-belt yaw, in series with K_rt gives ~3 kN m/rad
+  K_sw: 6.0e3        # N m/rad; hub-belt yaw, in series with K_rt gives ~4.3 kN m/rad
   # residual (local belt) elements: about an order of magnitude above the sidewall ones (002 sec. 6.2)
   K_rz: 3.0e5        # N/m; footprint secant stiffness at 4.5 kN: 15 mm crown approach, 118-140 mm patch, mean pressure 1.06 x inflation
   K_rx: 3.0e6        # N/m
   K_rc: 2.0e4        # N m/rad; comparable to the foundation's own roll stiffness: half the tilt reaches the footprint
-  K_rt: 1.2e4        # N m/rad
+  K_rt: 1.5e4        # N m/rad
   # damping: about 5 % of critical for the ring modes on the sidewall, 10 % for the plate on the residual elements
-  R_sy: 150.0        # N s/m
+  R_sy: 250.0        # N s/m; ~10 % of critical: the lateral ring mode is the one slip transients excite
   R_sx: 290.0        # N s/m
   R_sc: 12.5         # N m s/rad
   R_st: 25.0         # N m s/rad
