@@ -328,17 +328,17 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     Each brush tip (modal mass, shear spring and damper to its base, springs to its neighbours)
     is integrated by backward Euler, L-stable for these stiff, light, nearly critically damped
     elements; it dissipates ``K|du|^2/2 + m|dv|^2/2`` per step, first order in the step and
-    reported as numerical power so the energy balance closes. Neighbour coupling is implicit in the brush's own
-    deflection and explicit (Jacobi, start of step) in its neighbours'. Brushes on the pressure
-    ramps, within ``edge_band`` inside a row's leading or trailing edge, are advanced in
-    ``EDGE_SUBSTEPS`` sub-steps at their own positions: there the friction limit changes within
-    a step, and at the trailing edge the brushes snap back. Stick/slip is a return mapping on the friction disc: with the tip
-    stuck, the implicit update gives the force needed to stick; when that exceeds ``mu_s F_n``
-    the brush slides with ``mu_d(p, s) F_n`` opposite the sliding velocity, the speed ``s``
-    solving the same implicit update (:func:`sliding_speed`). A brush entering the patch starts
-    undeformed with its tip moving with its base and is advanced only for the time since it
-    crossed the edge; a brush leaving releases its elastic and vibration energy
-    (:func:`release_brush`) and starts anew.
+    reported as numerical power so the energy balance closes. Neighbour coupling is implicit in
+    the brush's own deflection and explicit (Jacobi, start of step) in its neighbours'. Brushes
+    on the pressure ramps, within ``edge_band`` inside a row's leading or trailing edge, are
+    advanced in ``EDGE_SUBSTEPS`` sub-steps at their own positions: there the friction limit
+    changes within a step, and at the trailing edge the brushes snap back. Stick/slip is a
+    return mapping on the friction disc: with the tip stuck, the implicit update gives the force
+    needed to stick; when that exceeds ``mu_s F_n`` the brush slides with ``mu_d(p, s) F_n``
+    opposite the sliding velocity, the speed ``s`` solving the same implicit update
+    (:func:`sliding_speed`). A brush entering the patch starts undeformed with its tip moving
+    with its base and is advanced only for the time since it crossed the edge; a brush leaving
+    releases its elastic and vibration energy (:func:`release_brush`) and starts anew.
 
     Parameters
     ----------
@@ -610,11 +610,11 @@ N_STRUCTURE = 9
 
 @njit(cache=True)
 def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position,
-                 pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
-                 contact_length, edge_band, mass, stiffness, damping, area, width,
+                 pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                 trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
                  coupling, friction_code, friction_params, friction_table, wear_code,
-                 wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx, hub_vy, hub_spin,
-                 camber, rigid, displacement, velocity, acceleration, mass_matrix,
+                 wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx,
+                 hub_vy, hub_spin, camber, rigid, displacement, velocity, acceleration, mass_matrix,
                  damping_matrix, effective_inverse, totals_record, state_record):
     """Advance the tyre on imposed hub motion by ``n_steps`` steps of ``dt``.
 

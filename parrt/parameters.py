@@ -29,7 +29,8 @@ from parrt.inputs import (
     require_mapping,
 )
 
-PAPER_002 = "Braghin, Cheli, Melzi, Resta (2006), Tyre wear model: validation and sensitivity analysis"
+PAPER_002 = ("Braghin, Cheli, Melzi, Resta (2006), Tyre wear model: validation and sensitivity "
+             "analysis")
 
 
 @dataclass(frozen=True)

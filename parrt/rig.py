@@ -215,7 +215,8 @@ def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_step
         grid.stiffness, grid.damping, grid.area * model.patch_compression(condition.fz),
         grid.width,
         model.tyre.values["neighbour_coupling"], model.friction_code, model.friction_params,
-        model.friction_table, model.wear_code, model.wear_params, model.rho, model.tyre.values["land_ratio"],
+        model.friction_table, model.wear_code, model.wear_params, model.rho,
+        model.tyre.values["land_ratio"],
         -footprint.x0, radius, hub_vx, hub_vy, spin, condition.camber + ring_tilt, rigid,
         state.displacement, state.velocity, state.acceleration, structure.mass,
         structure.damping, structure.effective_inverse(dt), totals, states)

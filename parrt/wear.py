@@ -52,7 +52,8 @@ class PowerLaw(Law):
 
 @WEAR_LAWS.register("power_law_sliding")
 class PowerLawSliding(Law):
-    """Local power law with eq. 6 of seed 002 read literally: covered length = sliding speed x dt."""
+    """Local power law with eq. 6 of seed 002 read literally: covered length is sliding speed x dt.
+    """
 
     code = 2
     source = _POWER_LAW + " (v_x read as the sliding speed)"

@@ -16,6 +16,11 @@ from parrt.inputs import InputError
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="parrt: rigid-ring brush tyre model for tyre wear prediction.")
 
+
+@app.callback()
+def _commands() -> None:
+    """parrt: rigid-ring brush tyre model for tyre wear prediction."""
+
 # modules that add commands to ``app`` when imported
 COMMAND_MODULES = ("scenarios.testrig_command",)
 
@@ -40,13 +45,12 @@ def main(argv: list[str] | None = None) -> int:
         return 3
     except typer.Exit as exc:
         return int(exc.exit_code or 0)
-    except Exception as exc:  # click usage errors carry their own exit code
-        import click
-
-        if isinstance(exc, click.ClickException):
+    except Exception as exc:
+        # usage errors of the command-line parser carry their own message and exit code
+        if hasattr(exc, "show") and isinstance(getattr(exc, "exit_code", None), int):
             exc.show()
             return exc.exit_code
-        if isinstance(exc, click.exceptions.Abort):
+        if type(exc).__name__ == "Abort":
             return 1
         raise
     return 0

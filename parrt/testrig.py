@@ -1,0 +1,199 @@
+"""Characterisation of a tyre on the test rig into a ``TyreTable`` (seed 002, section 6.1).
+
+Steady pure and combined slip over a grid of slip ratio, slip angle, load and camber, plus
+relaxation lengths from step responses, computed with the full tyre model and cached by a hash
+of the tyre and the grid. The table is what the vehicle's table tyres interpolate.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from parrt import __version__
+from parrt.datasets import read_verified, tyre_table_dataset, write_atomic
+from parrt.kernels import TOTAL_FX
+from parrt.model import TyreModel
+from parrt.parameters import TyreParameters
+from parrt.rig import RigCondition, steady_state, step_response, time_step
+
+TABLE_STEPS_PER_PITCH = 2  # characterisation resolution: forces within ~1 % of the finer step
+
+
+@dataclass(frozen=True)
+class TableGrid:
+    """Operating points of a characterisation.
+
+    Attributes
+    ----------
+    slip_ratio : tuple of float
+        Slip ratios [-].
+    slip_angle_deg : tuple of float
+        Slip angles [deg], symmetric about zero.
+    fz : tuple of float
+        Vertical loads [N].
+    camber_deg : tuple of float
+        Inclination angles [deg], symmetric about zero.
+    speed : float
+        Rig speed [m/s].
+    """
+
+    slip_ratio: tuple[float, ...] = (-0.3, -0.15, -0.08, -0.04, -0.02, -0.01, 0.0, 0.01, 0.02,
+                                     0.04, 0.08, 0.15, 0.3)
+    slip_angle_deg: tuple[float, ...] = (-12.0, -8.0, -5.0, -3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0,
+                                         5.0, 8.0, 12.0)
+    fz: tuple[float, ...] = (1500.0, 3000.0, 4500.0, 6000.0, 7500.0)
+    camber_deg: tuple[float, ...] = (-4.0, 0.0, 4.0)
+    speed: float = 20.0
+
+    @classmethod
+    def quick(cls) -> TableGrid:
+        """A coarse grid for a first look (a few minutes less than the full one)."""
+        return cls(slip_ratio=(-0.2, -0.05, -0.01, 0.0, 0.01, 0.05, 0.2),
+                   slip_angle_deg=(-8.0, -3.0, -1.0, 0.0, 1.0, 3.0, 8.0),
+                   fz=(3000.0, 4500.0, 6000.0), camber_deg=(0.0,))
+
+    def __post_init__(self) -> None:
+        for name in ("slip_angle_deg", "camber_deg"):
+            values = np.array(getattr(self, name))
+            if not np.allclose(np.sort(values), -np.sort(values)[::-1]):
+                raise ValueError(f"{name} must be symmetric about zero")
+
+    def digest(self) -> str:
+        """Hash of the grid, part of the cache key."""
+        return hashlib.sha256(json.dumps(asdict(self), sort_keys=True).encode()).hexdigest()[:12]
+
+
+def _mirror_index(values: np.ndarray) -> np.ndarray:
+    """For each value, the index of its negative."""
+    return np.array([int(np.argmin(np.abs(values + v))) for v in values])
+
+
+def characterise_load(tyre: TyreParameters, grid: TableGrid, fz: float
+                      ) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """Steady forces at one load over the slip and camber grid, and relaxation lengths.
+
+    Uses the mirror symmetry ``F(alpha, kappa, -gamma) = M F(-alpha, kappa, gamma)`` (Fx kept,
+    Fy and Mz change sign): only non-negative camber is simulated, and at zero camber only
+    non-negative slip angles.
+
+    Returns
+    -------
+    (forces, touched, lateral_relaxation, longitudinal_relaxation)
+        ``forces[k, a, c, 0:3]`` = Fx, Fy, Mz over (slip_ratio, slip_angle, camber); the two
+        relaxation lengths [m].
+    """
+    model = TyreModel(tyre)
+    kappas = np.array(grid.slip_ratio)
+    alphas = np.radians(grid.slip_angle_deg)
+    cambers = np.radians(grid.camber_deg)
+    forces = np.full((kappas.size, alphas.size, cambers.size, 3), np.nan)
+    alpha_mirror = _mirror_index(alphas)
+    camber_mirror = _mirror_index(cambers)
+    for c, camber in enumerate(cambers):
+        if camber < 0.0:
+            continue
+        row_state = None
+        for k, kappa in enumerate(kappas):
+            state = None if row_state is None else row_state.copy()
+            for a in np.argsort(np.abs(alphas), kind="stable"):
+                alpha = alphas[a]
+                if camber == 0.0 and alpha < 0.0:
+                    continue
+                condition = RigCondition(grid.speed, float(alpha), float(kappa), float(camber),
+                                         fz)
+                dt = time_step(model, condition, TABLE_STEPS_PER_PITCH)
+                result = steady_state(model, condition, state=state, dt=dt, tolerance=2e-5)
+                state = result.state
+                if abs(alpha) == np.min(np.abs(alphas)):
+                    row_state = state.copy()
+                forces[k, a, c] = (result.fx, result.fy, result.mz)
+    for c, camber in enumerate(cambers):
+        for a, alpha in enumerate(alphas):
+            if camber < 0.0 or (camber == 0.0 and alpha < 0.0):
+                source = forces[:, alpha_mirror[a], camber_mirror[c]]
+                forces[:, a, c] = source * np.array([1.0, -1.0, -1.0])
+    base = RigCondition(grid.speed, 0.0, 0.0, 0.0, fz)
+    lateral, _, _ = step_response(model, base, RigCondition(grid.speed, math.radians(1.0), 0.0,
+                                                            0.0, fz), duration=0.15)
+    longitudinal, _, _ = step_response(model, base, RigCondition(grid.speed, 0.0, 0.01, 0.0,
+                                                                 fz),
+                                       duration=0.1, column=TOTAL_FX)
+    return forces, np.isfinite(forces), lateral, longitudinal
+
+
+def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers: int = 1,
+                 progress: Callable[[int, int], None] | None = None) -> xr.Dataset:
+    """Characterise a tyre over a grid into a TyreTable Dataset.
+
+    Parameters
+    ----------
+    tyre
+        The tyre.
+    grid
+        Operating points; default :class:`TableGrid`.
+    workers
+        Processes to spread the loads over.
+    progress
+        Called with (loads done, loads total).
+    """
+    grid = TableGrid() if grid is None else grid
+    loads = list(grid.fz)
+    results: list = [None] * len(loads)
+    if workers > 1 and len(loads) > 1:
+        with ProcessPoolExecutor(max_workers=min(workers, len(loads))) as pool:
+            futures = [pool.submit(characterise_load, tyre, grid, fz) for fz in loads]
+            for done, (index, future) in enumerate(zip(range(len(loads)), futures,
+                                                       strict=True), start=1):
+                results[index] = future.result()
+                if progress:
+                    progress(done, len(loads))
+    else:
+        for index, fz in enumerate(loads):
+            results[index] = characterise_load(tyre, grid, fz)
+            if progress:
+                progress(index + 1, len(loads))
+    forces = np.stack([r[0] for r in results], axis=2)  # (kappa, alpha, fz, camber, 3)
+    return tyre_table_dataset(
+        tyre, np.array(grid.slip_ratio), np.radians(grid.slip_angle_deg), np.array(loads),
+        np.radians(grid.camber_deg), forces[..., 0], forces[..., 1], forces[..., 2],
+        np.array([r[2] for r in results]), np.array([r[3] for r in results]), grid.speed,
+        table_grid=asdict(grid))
+
+
+def cache_directory() -> Path:
+    """Where tables are cached: ``$PARRT_CACHE_DIR``, else ``~/.cache/parrt``."""
+    return Path(os.environ.get("PARRT_CACHE_DIR", Path.home() / ".cache" / "parrt"))
+
+
+def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers: int = 1,
+                 progress: Callable[[int, int], None] | None = None, use_cache: bool = True
+                 ) -> tuple[xr.Dataset, bool]:
+    """The TyreTable of a tyre, from the cache when a verified copy exists.
+
+    A cache entry that is unreadable or whose checksum does not match is rebuilt.
+
+    Returns
+    -------
+    (xarray.Dataset, bool)
+        The table, and whether it came from the cache.
+    """
+    grid = TableGrid() if grid is None else grid
+    path = cache_directory() / f"tyre_table_{tyre.digest()}_{grid.digest()}_{__version__}.nc"
+    if use_cache:
+        table = read_verified(path)
+        if table is not None:
+            return table, True
+    table = characterise(tyre, grid, workers=workers, progress=progress)
+    if use_cache:
+        write_atomic(table, path)
+    return table, False
