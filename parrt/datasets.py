@@ -116,7 +116,7 @@ def read_verified(path: str | Path) -> xr.Dataset | None:
     try:
         with xr.open_dataset(path) as handle:
             data = handle.load()
-    except (OSError, ValueError, RuntimeError):
+    except Exception:  # a damaged file can fail inside the HDF5 layer in many ways
         return None
     expected = data.attrs.get("content_hash")
     stored = data.copy()

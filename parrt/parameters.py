@@ -65,10 +65,11 @@ class Parameter:
               line: int | None = None) -> float:
         """Return ``value`` or raise naming the parameter and its bounds."""
         if not (self.lower <= value <= self.upper):
+            unit = "" if self.unit == "1" else f" {self.unit}"
             raise InputError(
-                f"{self.name} = {value:g} {self.unit} is outside its bounds",
+                f"{self.name} = {value:g}{unit} is outside its bounds",
                 file=file, key=key or self.name, line=line,
-                expected=f"{self.lower:g} <= {self.name} <= {self.upper:g} [{self.unit}]")
+                expected=f"{self.lower:g} <= {self.name} <= {self.upper:g}{unit}")
         return value
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import tempfile
@@ -49,6 +50,21 @@ def table_summary(table: xr.Dataset, vertical_stiffness: float) -> dict[str, flo
     }
 
 
+def parse_loads(text: str) -> tuple[float, ...]:
+    """Loads from ``--loads 3000,4500``: positive numbers in newtons."""
+    values = []
+    for item in text.split(","):
+        try:
+            value = float(item)
+        except ValueError:
+            raise InputError(f"got {item.strip()!r}", key="--loads",
+                             expected="comma-separated numbers in N") from None
+        if not value > 0.0:
+            raise InputError(f"Fz = {value:g} N", key="--loads", expected="Fz > 0 N")
+        values.append(value)
+    return tuple(sorted(values))
+
+
 def _save_atomic(draw, path: Path) -> None:
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.",
                                          suffix=path.suffix)
@@ -69,12 +85,16 @@ def testrig(
     quick: bool = typer.Option(False, help="coarse grid (3 loads, camber 0) for a first look"),
     workers: int = typer.Option(min(2, os.cpu_count() or 1), help="processes over the loads"),
     cache: bool = typer.Option(True, help="reuse a verified cached table of the same tyre"),
+    loads: str = typer.Option("", help="comma-separated vertical loads [N] instead of the "
+                                       "grid's"),
 ) -> None:
     """Characterise a tyre on the test rig: writes DIR/tyre_table.nc and its diagrams."""
     tyre = load_tyre(tyre_file)
     if workers < 1:
         raise InputError(f"got {workers}", key="--workers", expected="at least 1")
     grid = TableGrid.quick() if quick else TableGrid()
+    if loads:
+        grid = dataclasses.replace(grid, fz=parse_loads(loads))
     with progress_bar(f"characterising {tyre.name}", total=len(grid.fz)) as advance:
         table, from_cache = cached_table(tyre, grid, workers=workers, use_cache=cache,
                                          progress=lambda done, total: advance(done))

@@ -1,0 +1,84 @@
+"""The test rig's TyreTable: layout, symmetry, cache reuse and corruption."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from parrt.testrig import TableGrid, cached_table
+from scenarios.cli import main
+
+from .conftest import REFERENCE_TYRE
+
+SMALL = TableGrid(slip_ratio=(-0.05, 0.0, 0.05), slip_angle_deg=(-3.0, 0.0, 3.0),
+                  fz=(4500.0,), camber_deg=(-2.0, 0.0, 2.0))
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    return tmp_path_factory.mktemp("cache")
+
+
+@pytest.fixture(scope="module")
+def table(reference_tyre, cache):
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("PARRT_CACHE_DIR", str(cache))
+        data, from_cache = cached_table(reference_tyre, SMALL)
+    assert not from_cache
+    return data
+
+
+def test_table_layout_and_units(table):
+    assert table["Fy"].dims == ("slip_ratio", "slip_angle", "fz", "camber")
+    assert table["Fx"].attrs["units"] == "N" and table["Mz"].attrs["units"] == "N m"
+    assert table.attrs["Conventions"] == "CF-1.10"
+    assert np.isfinite(table["Fy"].values).all()
+
+
+def test_mirror_symmetry(table):
+    """F(alpha, kappa, gamma) and F(-alpha, kappa, -gamma) mirror: Fy, Mz flip, Fx stays."""
+    fy = table["Fy"].values[:, :, 0, :]
+    fx = table["Fx"].values[:, :, 0, :]
+    # the zero-slip-angle, zero-camber column is simulated, not mirrored: equal to round-off
+    np.testing.assert_allclose(fy, -fy[:, ::-1, ::-1], rtol=1e-12, atol=1e-6 * np.abs(fy).max())
+    np.testing.assert_allclose(fx, fx[:, ::-1, ::-1], rtol=1e-12, atol=1e-6 * np.abs(fx).max())
+
+
+def test_signs_follow_iso(table):
+    k0 = 1
+    assert table["Fy"].values[k0, 2, 0, 1] < 0.0 < table["Mz"].values[k0, 2, 0, 1]
+    assert table["Fx"].values[2, 1, 0, 1] > 0.0 > table["Fx"].values[0, 1, 0, 1]
+    # camber thrust: positive camber (top leaning to -y) pushes towards -y
+    assert table["Fy"].values[k0, 1, 0, 2] < 0.0
+
+
+def test_relaxation_lengths_are_physical(table):
+    assert 0.2 < float(table["relaxation_length_lateral"][0]) < 0.8
+
+
+def test_cache_is_reused_and_a_corrupt_entry_rebuilt(reference_tyre, table, cache, monkeypatch):
+    monkeypatch.setenv("PARRT_CACHE_DIR", str(cache))
+    again, from_cache = cached_table(reference_tyre, SMALL)
+    assert from_cache
+    xr.testing.assert_identical(again.drop_attrs(), table.drop_attrs())
+    (entry,) = cache.glob("tyre_table_*.nc")
+    raw = bytearray(entry.read_bytes())
+    raw[len(raw) // 2] ^= 0xFF
+    entry.write_bytes(bytes(raw))
+    rebuilt, from_cache = cached_table(reference_tyre, SMALL)
+    assert not from_cache
+    np.testing.assert_allclose(rebuilt["Fy"].values, table["Fy"].values, rtol=1e-12)
+
+
+def test_command_writes_table_and_plots(tmp_path, monkeypatch, capsys):
+    monkeypatch.setenv("PARRT_CACHE_DIR", str(tmp_path / "cache"))
+    out = tmp_path / "out"
+    code = main(["testrig", str(REFERENCE_TYRE), "-o", str(out), "--quick", "--loads", "4500",
+                 "--workers", "1"])
+    assert code == 0
+    for name in ("tyre_table.nc", "friction_circle.png", "mz_fx.png", "pure_slip.png",
+                 "summary.json"):
+        assert (out / name).stat().st_size > 0
+    assert not list(out.glob(".*"))
+    assert "cornering stiffness" in capsys.readouterr().out
