@@ -77,7 +77,7 @@ friction:
 
 wear:
   model: power_law   # eqs. 5-6 of seed 002, covered area read as the lab normalises it
-  k_1: 4.0e-11       # kg m^-2 (W m^-2)^-k_2; puts a calm-route front tyre at ~0.1 g/km (docs/tyre.md)
+  k_1: 1.5e-10       # kg m^-2 (W m^-2)^-k_2; ~0.15 g/km at 0.5 deg slip angle and 0.3 % drive slip, 20 m/s, 4.5 kN (a calm-route operating point, docs/tyre.md)
   k_2: 1.25          # wear grows faster than frictional power, as rubber abrasion does
 
 footprint:
