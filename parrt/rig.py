@@ -197,7 +197,8 @@ def edge_band(model: TyreModel) -> float:
 
 
 def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_steps: int,
-             dt: float, rigid: bool, ring_tilt: float) -> tuple[np.ndarray, np.ndarray]:
+             dt: float, rigid: bool, ring_tilt: float,
+             kernel=kernels.advance_tyre) -> tuple[np.ndarray, np.ndarray]:
     footprint = model.footprint(condition.fz, condition.camber + ring_tilt)
     grid = model.grid
     radius = model.rolling_radius(condition.fz)
@@ -206,7 +207,7 @@ def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_step
     structure = model.structure(condition.fz, spin)
     totals = np.zeros((n_steps, N_TOTALS))
     states = np.zeros((n_steps, N_STRUCTURE))
-    kernels.advance_tyre(
+    kernel(
         n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
         state.wear_mass, grid.y_centres, footprint.pressure,
         model.factor_grid(footprint), footprint.x0,
@@ -234,7 +235,7 @@ def _check_finite(totals: np.ndarray, condition: RigCondition) -> None:
 
 def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
              dt: float | None = None, state: TyreState | None = None, rigid: bool = False,
-             chunk: float = 2e-3) -> RigRun:
+             chunk: float = 2e-3, kernel=kernels.advance_tyre) -> RigRun:
     """Integrate the whole tyre in time under constant imposed conditions.
 
     Parameters
@@ -254,6 +255,9 @@ def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
         Hold the plate fixed to the hub (rigid carcass).
     chunk
         The footprint follows the ring's camber every ``chunk`` seconds.
+    kernel
+        The time-stepping implementation (:func:`parrt.kernels.advance_tyre`; its numpy twin
+        for comparisons).
     """
     dt = time_step(model, condition) if dt is None else dt
     if state is None:
@@ -269,7 +273,7 @@ def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
     while done < n_total:
         n = min(per_chunk, n_total - done)
         ring_tilt = 0.0 if rigid else float(state.displacement[RING_CAMBER])
-        t, s = _advance(model, condition, state, n, dt, rigid, ring_tilt)
+        t, s = _advance(model, condition, state, n, dt, rigid, ring_tilt, kernel)
         totals.append(t)
         states.append(s)
         done += n
