@@ -173,9 +173,11 @@ def sliding_speed(code, params, table, factor, normal_force, admittance, drive, 
 
     Newton in ``z = ln s`` (rubber friction laws are smooth in the logarithm of speed) from the
     brush's previous sliding speed, or else from the speed the static coefficient alone would
-    give, kept by bisection inside the bracket ``(s_hi e^-60, s_hi]`` with
+    give, kept by bisection inside the bracket ``[s_hi e^-60, s_hi]`` with
     ``s_hi = drive/admittance``, which holds a root whenever the brush slides (``drive`` exceeds
-    the static limit). Deterministic, so the numpy twin finds the same root.
+    the static limit) and the law's coefficient at the bracket's bottom is below the drive;
+    where it is not (Huemer, creeping slower than the table), :func:`creep_limited` balances the
+    drive. Deterministic, so the numpy twin finds the same root.
 
     Parameters
     ----------
@@ -207,30 +209,64 @@ def sliding_speed(code, params, table, factor, normal_force, admittance, drive, 
         speed = np.exp(z)
         mu, dmu_dz = tabulated_coefficient(table, factor, z)
         g = admittance * speed + mu * normal_force - drive
+        if g == 0.0:
+            return speed, mu
         if g > 0.0:
             hi = z
         else:
             lo = z
         slope = admittance * speed + dmu_dz * normal_force
         z_new = z - g / slope if slope > 0.0 else lo - 1.0
-        if not (lo < z_new < hi):
+        if not (lo <= z_new <= hi):
             z_new = 0.5 * (lo + hi)
         if abs(z_new - z) <= 3e-6:
             # quadratic convergence: the step just taken leaves an error below 1e-11, and the
             # coefficient moved with it to the same order
-            return np.exp(z_new), mu + dmu_dz * (z_new - z)
+            return np.exp(z_new), creep_limited(mu + dmu_dz * (z_new - z), np.exp(z_new),
+                                                normal_force, admittance, drive)
         z = z_new
     mu, _ = tabulated_coefficient(table, factor, z)
-    return np.exp(z), mu
+    return np.exp(z), creep_limited(mu, np.exp(z), normal_force, admittance, drive)
+
+
+@njit(cache=True)
+def creep_limited(mu, speed, normal_force, admittance, drive):
+    """The friction coefficient a creeping brush mobilises when the law's exceeds the drive.
+
+    Huemer's coefficient falls to zero only below the friction table's slowest speed: a brush
+    driven more weakly than the friction there creeps slower still, and mobilises just the
+    friction that balances its drive.
+    """
+    if mu * normal_force > drive:
+        return (drive - admittance * speed) / normal_force
+    return mu
 
 
 @njit(cache=True)
 def pressure_factor_grid(code, params, pressure_grid, land_ratio):
-    """:func:`pressure_factor` at every node of a footprint grid (rubber pressure)."""
+    """:func:`pressure_factor` at every node of a footprint grid (rubber pressure).
+
+    Unloaded nodes take the factor of the nearest loaded node before them in the row (after
+    them at the row's start), so that interpolating near a patch edge does not blend in the
+    factor of a vanishing pressure.
+    """
+    n_x, n_y = pressure_grid.shape
     out = np.empty_like(pressure_grid)
-    for k in range(pressure_grid.shape[0]):
-        for j in range(pressure_grid.shape[1]):
-            out[k, j] = pressure_factor(code, params, pressure_grid[k, j] / land_ratio)
+    for j in range(n_y):
+        first = -1
+        for k in range(n_x):
+            if pressure_grid[k, j] > 0.0:
+                out[k, j] = pressure_factor(code, params, pressure_grid[k, j] / land_ratio)
+                if first < 0:
+                    first = k
+            elif first >= 0:
+                out[k, j] = out[k - 1, j]
+        if first < 0:
+            for k in range(n_x):
+                out[k, j] = pressure_factor(code, params, 0.0)
+        else:
+            for k in range(first):
+                out[k, j] = out[first, j]
     return out
 
 
@@ -709,5 +745,5 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
             force[RING_CAMBER] = totals[TOTAL_MX]
             newmark_step(displacement, velocity, acceleration, force, mass_matrix,
                          damping_matrix, effective_inverse, dt)
-            for r in range(N_STRUCTURE):
-                state_record[step, r] = displacement[r]
+        for r in range(N_STRUCTURE):
+            state_record[step, r] = displacement[r]

@@ -265,28 +265,47 @@ def sliding_speed(code: int, params: np.ndarray, table: np.ndarray, factor, norm
         s = np.exp(za)
         mu, dmu_dz = tabulated_coefficient(table, factor[active], za)
         residual = admittance[active] * s + mu * normal_force[active] - drive[active]
+        exact = residual == 0.0
+        if exact.any():
+            speed[active[exact]] = s[exact]
+            mu_out[active[exact]] = mu[exact]
         positive = residual > 0.0
         hi[active] = np.where(positive, za, hi[active])
         lo[active] = np.where(positive, lo[active], za)
         slope = admittance[active] * s + dmu_dz * normal_force[active]
         with np.errstate(divide="ignore", invalid="ignore"):
             z_new = np.where(slope > 0.0, za - residual / slope, lo[active] - 1.0)
-        in_bracket = (lo[active] < z_new) & (z_new < hi[active])
+        in_bracket = (lo[active] <= z_new) & (z_new <= hi[active])
         z_new = np.where(in_bracket, z_new, 0.5 * (lo[active] + hi[active]))
-        done = np.abs(z_new - za) <= NEWTON_STEP_TOLERANCE
+        done = (np.abs(z_new - za) <= NEWTON_STEP_TOLERANCE) & ~exact
         finished = active[done]
         speed[finished] = np.exp(z_new[done])
         mu_out[finished] = mu[done] + dmu_dz[done] * (z_new[done] - za[done])
         z[active] = z_new
-        active = active[~done]
+        active = active[~(done | exact)]
     if active.size:
         speed[active] = np.exp(z[active])
         mu_out[active] = tabulated_coefficient(table, factor[active], z[active])[0]
+    # a brush the law lets creep slower than the table mobilises just what balances its drive
+    exceeds = mu_out * normal_force > drive
+    mu_out = np.where(exceeds, (drive - admittance * speed) / normal_force, mu_out)
     return speed.reshape(shape), mu_out.reshape(shape)
 
 
 def pressure_factor_grid(code: int, params: np.ndarray, pressure_grid: np.ndarray,
                          land_ratio: float) -> np.ndarray:
     """:func:`pressure_factor` at every node of a footprint grid, at the rubber pressure
-    (nominal pressure over the land ratio)."""
-    return pressure_factor(code, params, _array(pressure_grid) / land_ratio)
+    (nominal pressure over the land ratio); unloaded nodes carry the factor of the nearest
+    loaded node before them in their row (after them at the row's start)."""
+    grid = _array(pressure_grid)
+    factor = pressure_factor(code, params, grid / land_ratio)
+    loaded = grid > 0.0
+    n_x = grid.shape[0]
+    index = np.arange(n_x)[:, None]
+    # index of the last loaded node at or before each node (-1 before the first)
+    last = np.maximum.accumulate(np.where(loaded, index, -1), axis=0)
+    first = np.argmax(loaded, axis=0)
+    source = np.where(last >= 0, last, first[None, :])
+    filled = np.take_along_axis(factor, source, axis=0)
+    empty = ~loaded.any(axis=0)
+    return np.where(empty[None, :], pressure_factor(code, params, 0.0), filled)

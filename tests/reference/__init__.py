@@ -1,0 +1,1 @@
+"""Pure-numpy reference implementations (twins) of the numba kernels."""

@@ -1,0 +1,288 @@
+"""Pure-numpy twin of the brush layer of :mod:`parrt.kernels`, from its documented algorithm.
+
+One step of the brushes in the patch window (``brush_layer_step``), vectorised over window
+entries and rows. Per brush, as documented:
+
+* the tip (modal mass ``m``, shear spring ``K`` and damper ``c`` to its base, springs
+  ``coupling K`` to its four neighbours) is integrated by backward Euler; the neighbours'
+  deflections are those at the start of the step (Jacobi), a circumferential neighbour outside
+  the window counting as undeformed;
+* brushes within ``edge_band`` inside a row's edges, or within one step's travel outside them,
+  take :data:`EDGE_SUBSTEPS` sub-steps at their own positions, earlier sub-steps further along
+  the rolling direction;
+* a sub-step at zero footprint pressure releases a brush in contact (its elastic and vibration
+  energy is counted as exit energy) and skips one out of contact;
+* a brush out of contact that finds pressure enters undeformed, its tip moving with its base,
+  and is advanced only for the time since it crossed the edge (at least 1e-3 of the sub-step);
+* stick/slip is a return mapping: the force that keeps the tip stuck, ``drive``, is compared
+  with ``mu_s F_n``; above it the tip slides along ``drive`` at the speed solving
+  ``Y s + mu_d(p, s) F_n = |drive|``;
+* the frictional energy of the pass and the wear are accumulated, and the totals (forces,
+  moments about the contact centre, powers, counts) are time averages over the step.
+
+All loops are over the (at most four) sub-steps; the brushes of a sub-step are handled with
+masks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tests.reference.friction_numpy import sliding_speed, static_coefficient
+from tests.reference.wear_numpy import wear_mass_increment
+
+UX, UY, VX, VY = 0, 1, 2, 3
+N_KINEMATICS = 4
+OUT, IN = 0, 1
+EDGE_SUBSTEPS = 4
+ENTRY_MIN_FRACTION = 1e-3
+"""An entering brush is advanced for at least this fraction of its sub-step."""
+
+TOTAL_FX, TOTAL_FY, TOTAL_MZ, TOTAL_FZ, TOTAL_MX = 0, 1, 2, 3, 4
+TOTAL_FRICTION_POWER, TOTAL_DAMPING_POWER, TOTAL_EXIT_ENERGY = 5, 6, 7
+TOTAL_WEAR_MASS, TOTAL_SLIDING, TOTAL_CONTACT, TOTAL_INPUT_POWER = 8, 9, 10, 11
+TOTAL_NUMERICAL_POWER = 12
+N_TOTALS = 13
+
+
+def nominal_pressure(pressure_grid: np.ndarray, grid_x0: float, grid_dx: float,
+                     pressure_scale: float, x, j) -> np.ndarray:
+    """Footprint value at abscissae ``x`` in rows ``j``, linearly interpolated along x.
+
+    Parameters
+    ----------
+    pressure_grid : numpy.ndarray
+        ``(n_x, n_y)`` values on the footprint grid (pressure [Pa] or pressure factor).
+    grid_x0, grid_dx : float
+        First abscissa and spacing [m].
+    pressure_scale : float
+        Multiplies the interpolated value.
+    x : array_like
+        Abscissae [m].
+    j : array_like of int
+        Rows (broadcast against ``x``).
+
+    Returns
+    -------
+    numpy.ndarray
+        The interpolated value; 0 outside the grid's first to last node interval.
+    """
+    x, j = np.broadcast_arrays(np.asarray(x, dtype=np.float64), np.asarray(j, dtype=np.int64))
+    position = (x - grid_x0) / grid_dx
+    cell = np.floor(position)
+    valid = (cell >= 0) & (cell < pressure_grid.shape[0] - 1)
+    cell = np.where(valid, cell, 0).astype(np.int64)
+    frac = position - cell
+    value = (1.0 - frac) * pressure_grid[cell, j] + frac * pressure_grid[cell + 1, j]
+    return np.where(valid, pressure_scale * value, 0.0)
+
+
+def release_energy(kinematics, stiffness, mass, base_x, base_y) -> np.ndarray:
+    """Elastic energy of the deflection plus kinetic energy of the tip relative to its base [J].
+
+    Parameters
+    ----------
+    kinematics : array_like
+        ``(..., 4)`` brush states (UX, UY, VX, VY).
+    stiffness, mass : array_like
+        Shear stiffness [N/m] and modal mass [kg].
+    base_x, base_y : array_like
+        Velocity of the brush base over the road [m/s].
+    """
+    kinematics = np.asarray(kinematics, dtype=np.float64)
+    ux, uy = kinematics[..., UX], kinematics[..., UY]
+    rx, ry = kinematics[..., VX] - base_x, kinematics[..., VY] - base_y
+    return 0.5 * stiffness * (ux ** 2 + uy ** 2) + 0.5 * mass * (rx ** 2 + ry ** 2)
+
+
+def release_brush(kinematics: np.ndarray, flags: np.ndarray, pass_energy: np.ndarray, i, j,
+                  k, mass, base_x, base_y) -> np.ndarray:
+    """Take brushes ``(i, j)`` (distinct pairs) out of the patch; return their energies [J].
+
+    Their state, pass energy and flag are reset (OUT) in place.
+    """
+    i, j = np.broadcast_arrays(np.asarray(i, dtype=np.int64), np.asarray(j, dtype=np.int64))
+    energy = release_energy(kinematics[i, j], k, mass, base_x, base_y)
+    kinematics[i, j] = 0.0
+    pass_energy[i, j] = 0.0
+    flags[i, j] = OUT
+    return energy
+
+
+def _neighbour_sums(start: np.ndarray, theta_index: np.ndarray, n_theta: int
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """Sum of the start-of-step deflections of each window brush's neighbours, and how many
+    neighbour springs it has (two circumferential ones always, one per existing lateral one)."""
+    n_w, n_y = start.shape[:2]
+    sums = np.zeros_like(start)
+    count = np.full((n_w, n_y), 2, dtype=np.int64)
+    sums[:, 1:] += start[:, :-1]
+    sums[:, :-1] += start[:, 1:]
+    count[:, 1:] += 1
+    count[:, :-1] += 1
+    where_in_window = np.full(n_theta, -1, dtype=np.int64)
+    where_in_window[theta_index] = np.arange(n_w)
+    for offset in (-1, 1):
+        other = where_in_window[(theta_index + offset) % n_theta]
+        present = other >= 0
+        sums[present] += start[other[present]]
+    return sums, count
+
+
+def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
+                     y_position, pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale,
+                     lead_edge, trail_edge, contact_length, edge_band, mass, stiffness, damping,
+                     area, width, coupling, slip_x, slip_y, yaw_rate, rolling_speed,
+                     travel_speed, dt, friction_code, friction_params, friction_table,
+                     wear_code, wear_params, rho, land_ratio, old=None, slot=None,
+                     totals=None) -> np.ndarray:
+    """Advance the brushes of the patch window by one step; return the step's totals.
+
+    Same arguments and in-place updates as :func:`parrt.kernels.brush_layer_step` (whose
+    docstring lists them); the work arrays ``old`` and ``slot`` are accepted and left alone.
+    The window's circumferential indices must be distinct.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``N_TOTALS`` values, also written into ``totals`` when it is given.
+    """
+    theta_index = np.asarray(theta_index, dtype=np.int64)
+    if np.unique(theta_index).size != theta_index.size:
+        raise ValueError("the twin needs distinct window indices")
+    n_theta, n_y = kinematics.shape[:2]
+    n_w = theta_index.size
+    shape = (n_w, n_y)
+    rows = np.broadcast_to(np.arange(n_y), shape)
+
+    def per_row(values):
+        return np.broadcast_to(np.asarray(values, dtype=np.float64)[None, :], shape)
+
+    kin = kinematics[theta_index].astype(np.float64)
+    flag = flags[theta_index].astype(np.int64)
+    energy = pass_energy[theta_index].astype(np.float64)
+    lost = wear_mass[theta_index].astype(np.float64)
+
+    x_end = np.broadcast_to(np.asarray(x_position, dtype=np.float64)[:, None], shape)
+    y = per_row(y_position)
+    m, k, c = per_row(mass), per_row(stiffness), per_row(damping)
+    a, b = per_row(area), per_row(width)
+    lead, trail = per_row(lead_edge), per_row(trail_edge)
+    length = per_row(contact_length)
+    k_n = coupling * k
+    if coupling > 0.0:
+        neighbours, count = _neighbour_sums(kin[..., :2].copy(), theta_index, n_theta)
+    else:
+        neighbours, count = np.zeros((n_w, n_y, 2)), np.zeros(shape, dtype=np.int64)
+    k_total = k + count * k_n
+
+    travel = abs(rolling_speed) * dt
+    near_edge = (((trail - travel < x_end) & (x_end < trail + edge_band))
+                 | ((lead - edge_band < x_end) & (x_end < lead + travel)))
+    n_sub = np.where(near_edge, EDGE_SUBSTEPS, 1)
+    h_sub = dt / n_sub
+    with np.errstate(divide="ignore", invalid="ignore"):
+        covered = np.where(length > 0.0, (a / b) * travel_speed / length, 0.0)
+    base_x = slip_x - yaw_rate * y
+
+    acc = np.zeros(N_TOTALS)  # time integrals over the step (exit energy and wear as is)
+    for sub in range(EDGE_SUBSTEPS):
+        active = sub < n_sub
+        if not active.any():
+            break
+        x = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
+        base_y = slip_y + yaw_rate * x
+        nominal = nominal_pressure(pressure_grid, grid_x0, grid_dx, pressure_scale, x, rows)
+
+        leaving = active & (nominal <= 0.0) & (flag != OUT)
+        if leaving.any():
+            acc[TOTAL_EXIT_ENERGY] += release_energy(
+                kin[leaving], k[leaving], m[leaving], base_x[leaving], base_y[leaving]).sum()
+            kin[leaving] = 0.0
+            energy[leaving] = 0.0
+            flag[leaving] = OUT
+
+        on = active & (nominal > 0.0)
+        if not on.any():
+            continue
+        # the brushes in contact in this sub-step, as flat arrays
+        xs, bx, by = x[on], base_x[on], base_y[on]
+        normal = nominal[on] * a[on] / land_ratio
+        entering = flag[on] == OUT
+        state = kin[on]
+        hs = h_sub[on]
+        if rolling_speed > 0.0:
+            since_edge = np.minimum(hs, np.maximum((lead[on] - xs) / rolling_speed, 0.0))
+        elif rolling_speed < 0.0:
+            since_edge = np.minimum(hs, np.maximum((trail[on] - xs) / rolling_speed, 0.0))
+        else:
+            since_edge = hs
+        h = np.where(entering, np.maximum(since_edge, ENTRY_MIN_FRACTION * hs), hs)
+        ux = np.where(entering, 0.0, state[:, UX])
+        uy = np.where(entering, 0.0, state[:, UY])
+        vx = np.where(entering, bx, state[:, VX])
+        vy = np.where(entering, by, state[:, VY])
+        pass_e = np.where(entering, 0.0, energy[on])
+
+        mj, kt, kn, cj = m[on], k_total[on], k_n[on], c[on]
+        m_h = mj / h
+        viscous = kt * h + cj
+        admittance = m_h + viscous
+        drive_x = m_h * vx - kt * ux + kn * neighbours[on][:, 0] + viscous * bx
+        drive_y = m_h * vy - kt * uy + kn * neighbours[on][:, 1] + viscous * by
+        drive = np.hypot(drive_x, drive_y)
+        factor = nominal_pressure(factor_grid, grid_x0, grid_dx, 1.0, xs, rows[on])
+        limit = static_coefficient(friction_code, friction_params, factor) * normal
+        slide = drive > limit
+
+        speed = np.zeros(drive.shape)
+        mu = np.zeros(drive.shape)
+        if slide.any():
+            guess = np.where(entering, 0.0, np.hypot(vx, vy))
+            speed[slide], mu[slide] = sliding_speed(
+                friction_code, friction_params, friction_table, factor[slide], normal[slide],
+                admittance[slide], drive[slide], guess[slide])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            along_x = np.where(slide, drive_x / drive, 0.0)
+            along_y = np.where(slide, drive_y / drive, 0.0)
+        new_vx = speed * along_x
+        new_vy = speed * along_y
+        force_x = np.where(slide, -mu * normal * along_x, -drive_x)
+        force_y = np.where(slide, -mu * normal * along_y, -drive_y)
+        power = mu * normal * speed
+
+        rate_x, rate_y = new_vx - bx, new_vy - by
+        rate2 = rate_x ** 2 + rate_y ** 2
+        acc[TOTAL_NUMERICAL_POWER] += np.sum(
+            0.5 * kt * h ** 2 * rate2 + 0.5 * mj * ((new_vx - vx) ** 2 + (new_vy - vy) ** 2))
+        kin[on] = np.column_stack([ux + h * rate_x, uy + h * rate_y, new_vx, new_vy])
+        flag[on] = IN
+        pass_e = pass_e + power * h
+        energy[on] = pass_e
+        dm = wear_mass_increment(wear_code, wear_params, power, normal, a[on], b[on], speed,
+                                 covered[on], pass_e, rho, h)
+        lost[on] += dm
+
+        acc[TOTAL_FX] += np.sum(force_x * h)
+        acc[TOTAL_FY] += np.sum(force_y * h)
+        acc[TOTAL_MZ] += np.sum((xs * force_y - y[on] * force_x) * h)
+        acc[TOTAL_FZ] += np.sum(normal * h)
+        acc[TOTAL_MX] += np.sum(y[on] * normal * h)
+        acc[TOTAL_FRICTION_POWER] += np.sum(power * h)
+        acc[TOTAL_DAMPING_POWER] += np.sum(cj * rate2 * h)
+        acc[TOTAL_INPUT_POWER] -= np.sum((force_x * bx + force_y * by) * h)
+        acc[TOTAL_WEAR_MASS] += np.sum(dm)
+        acc[TOTAL_SLIDING] += np.sum(h[slide])
+        acc[TOTAL_CONTACT] += np.sum(h)
+
+    kinematics[theta_index] = kin
+    flags[theta_index] = flag.astype(flags.dtype)
+    pass_energy[theta_index] = energy
+    wear_mass[theta_index] = lost
+
+    out = acc / dt
+    out[TOTAL_EXIT_ENERGY] = acc[TOTAL_EXIT_ENERGY]
+    out[TOTAL_WEAR_MASS] = acc[TOTAL_WEAR_MASS]
+    if totals is not None:
+        totals[:] = out
+    return out

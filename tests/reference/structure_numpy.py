@@ -1,0 +1,112 @@
+"""Pure-numpy twins of the structural step and the time loop of :mod:`parrt.kernels`.
+
+``newmark_step`` is the trapezoidal (average-acceleration Newmark) rule for
+``M a + C v + K q = f``, written with matrix products; ``advance_tyre`` is a Python loop over
+time steps calling the numpy brush layer and, unless the carcass is rigid, the numpy Newmark
+step (staggered: brushes first with the previous plate velocity, then the structure).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tests.reference.brush_numpy import (
+    TOTAL_FX,
+    TOTAL_FY,
+    TOTAL_FZ,
+    TOTAL_MX,
+    TOTAL_MZ,
+    brush_layer_step,
+)
+
+RING_X, RING_Y, RING_Z, RING_CAMBER, RING_TORSION, RING_YAW = range(6)
+PLATE_X, PLATE_Y, PLATE_YAW = 6, 7, 8
+N_STRUCTURE = 9
+
+
+def newmark_step(displacement: np.ndarray, velocity: np.ndarray, acceleration: np.ndarray,
+                 force: np.ndarray, mass_matrix: np.ndarray, damping_matrix: np.ndarray,
+                 effective_inverse: np.ndarray, dt: float) -> None:
+    """One trapezoidal step of ``M a + C v + K q = f``; the state arrays are updated in place.
+
+    With ``q+`` the end displacement, the rule ``v+ = 2 (q+ - q)/dt - v`` and
+    ``a+ = 4 (q+ - q)/dt**2 - 4 v/dt - a`` turns the equation of motion at the end of the step
+    into ``(K + 2C/dt + 4M/dt**2) q+ = f + M (4q/dt**2 + 4v/dt + a) + C (2q/dt + v)``.
+
+    Parameters
+    ----------
+    displacement, velocity, acceleration : numpy.ndarray
+        State at the start of the step; overwritten with the state at its end.
+    force : numpy.ndarray
+        Generalised force at the end of the step.
+    mass_matrix, damping_matrix : numpy.ndarray
+        M and C.
+    effective_inverse : numpy.ndarray
+        Inverse of ``K + 2 C/dt + 4 M/dt**2``.
+    dt : float
+        Step [s].
+    """
+    q, v, a = displacement.copy(), velocity.copy(), acceleration.copy()
+    rhs = force + mass_matrix @ (4.0 / dt ** 2 * q + 4.0 / dt * v + a) \
+        + damping_matrix @ (2.0 / dt * q + v)
+    q_new = effective_inverse @ rhs
+    step = q_new - q
+    displacement[:] = q_new
+    velocity[:] = 2.0 / dt * step - v
+    acceleration[:] = 4.0 / dt ** 2 * step - 4.0 / dt * v - a
+
+
+def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position,
+                 pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                 trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
+                 coupling, friction_code, friction_params, friction_table, wear_code,
+                 wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx,
+                 hub_vy, hub_spin, camber, rigid, displacement, velocity, acceleration,
+                 mass_matrix, damping_matrix, effective_inverse, totals_record, state_record
+                 ) -> None:
+    """Advance the tyre on imposed hub motion by ``n_steps`` steps of ``dt``.
+
+    Same arguments and in-place updates as :func:`parrt.kernels.advance_tyre`. Each step: the
+    ring spins by ``(hub spin + ring torsion rate) dt`` (hub spin alone if rigid); the window
+    holds the ``2 ceil(L / (R pitch)) + 3`` brushes nearest the contact centre, material brush
+    ``i`` at ``x = R (i pitch - rotation)``; the hub velocity is turned into the plate's frame
+    by the plate yaw; the belt slips over the road at ``hub velocity + plate velocity - belt
+    speed``, and yaws at the plate yaw rate plus the camber spin ``Omega sin(camber)``; then the
+    brush layer steps and, unless rigid, the structure takes a Newmark step under
+    ``(Fx, Fy, Mz)`` on the plate and ``(Fz, Mx)`` on the ring.
+    """
+    n_theta = kinematics.shape[0]
+    pitch_angle = 2.0 * np.pi / n_theta
+    half_count = int(math.ceil(window_half_length / (rolling_radius * pitch_angle))) + 1
+    offsets = np.arange(-half_count, half_count + 1, dtype=np.int64)
+    for step in range(n_steps):
+        ring_spin = hub_spin if rigid else hub_spin + velocity[RING_TORSION]
+        rotation[0] += ring_spin * dt
+        centre = int(np.floor(rotation[0] / pitch_angle + 0.5))
+        material = centre + offsets
+        theta_index = np.mod(material, n_theta)
+        x_position = rolling_radius * (material * pitch_angle - rotation[0])
+        yaw = displacement[PLATE_YAW]
+        # a rigid carcass: the plate keeps its yaw and does not move
+        plate_velocity = np.zeros(N_STRUCTURE) if rigid else velocity
+        road_x = hub_vx * np.cos(yaw) + hub_vy * np.sin(yaw)
+        road_y = hub_vy * np.cos(yaw) - hub_vx * np.sin(yaw)
+        rolling_speed = ring_spin * rolling_radius
+        totals = brush_layer_step(
+            kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+            pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+            trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
+            coupling, road_x + plate_velocity[PLATE_X] - rolling_speed,
+            road_y + plate_velocity[PLATE_Y], plate_velocity[PLATE_YAW] + hub_spin * np.sin(
+                camber), rolling_speed, np.hypot(hub_vx, hub_vy), dt, friction_code,
+            friction_params, friction_table, wear_code, wear_params, rho, land_ratio)
+        totals_record[step] = totals
+        if not rigid:
+            force = np.zeros(N_STRUCTURE)
+            force[[PLATE_X, PLATE_Y, PLATE_YAW, RING_Z, RING_CAMBER]] = totals[
+                [TOTAL_FX, TOTAL_FY, TOTAL_MZ, TOTAL_FZ, TOTAL_MX]]
+            newmark_step(displacement, velocity, acceleration, force, mass_matrix,
+                         damping_matrix, effective_inverse, dt)
+        state_record[step] = displacement
