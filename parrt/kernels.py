@@ -171,9 +171,10 @@ def tabulated_coefficient(table, factor, z):
 def sliding_speed(code, params, table, factor, normal_force, admittance, drive, guess):
     """Solve ``admittance * s + mu_d(p, s) * normal_force = drive`` for the sliding speed s.
 
-    Newton in ``z = ln s`` (rubber friction laws are smooth in the logarithm of speed) from the
-    brush's previous sliding speed, or else from the speed the static coefficient alone would
-    give, kept by bisection inside the bracket ``[s_hi e^-60, s_hi]`` with
+    Newton in ``z = ln s`` (rubber friction laws are smooth in the logarithm of speed; Savkoor's
+    is a Gaussian there, evaluated in closed form, Huemer's comes from its
+    :func:`friction_table`) from the brush's previous sliding speed, or else from the speed the
+    static coefficient alone would give, kept by bisection inside the bracket ``[s_hi e^-60, s_hi]`` with
     ``s_hi = drive/admittance``, which holds a root whenever the brush slides (``drive`` exceeds
     the static limit) and the law's coefficient at the bracket's bottom is below the drive;
     where it is not (Huemer, creeping slower than the table), :func:`creep_limited` balances the
@@ -205,9 +206,20 @@ def sliding_speed(code, params, table, factor, normal_force, admittance, drive, 
     elif start > 0.0:
         z = np.log(start / admittance)
     z = min(max(z, lo + 1.0), hi)
+    # Savkoor's law is a Gaussian in log10(speed): in closed form in z, one exponential each
+    peak_z = np.log(params[2]) if code == 1 else 0.0
+    width = params[3] * params[3] / (LN10 * LN10) if code == 1 else 0.0
+    span = factor * (params[1] - params[0]) if code == 1 else 0.0
+    base = factor * params[0] if code == 1 else 0.0
     for _ in range(100):
         speed = np.exp(z)
-        mu, dmu_dz = tabulated_coefficient(table, factor, z)
+        if code == 1:
+            offset = z - peak_z
+            bell = np.exp(-width * offset * offset)
+            mu = base + span * bell
+            dmu_dz = -2.0 * width * offset * span * bell
+        else:
+            mu, dmu_dz = tabulated_coefficient(table, factor, z)
         g = admittance * speed + mu * normal_force - drive
         if g == 0.0:
             return speed, mu
@@ -225,7 +237,10 @@ def sliding_speed(code, params, table, factor, normal_force, admittance, drive, 
             return np.exp(z_new), creep_limited(mu + dmu_dz * (z_new - z), np.exp(z_new),
                                                 normal_force, admittance, drive)
         z = z_new
-    mu, _ = tabulated_coefficient(table, factor, z)
+    if code == 1:
+        mu = base + span * np.exp(-width * (z - peak_z) ** 2)
+    else:
+        mu, _ = tabulated_coefficient(table, factor, z)
     return np.exp(z), creep_limited(mu, np.exp(z), normal_force, admittance, drive)
 
 

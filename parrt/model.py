@@ -107,6 +107,7 @@ class TyreModel:
         FOOTPRINT_MODELS.get(tyre.footprint.name)
         self._footprints: dict[tuple[float, float, bytes], Footprint] = {}
         self._factor_key: int | None = None
+        self._stepping: dict[tuple[float, float, float], tuple] = {}
         self._factor = np.zeros((0, 0))
 
     @property
@@ -131,6 +132,18 @@ class TyreModel:
     def structure(self, fz: float, spin: float) -> Structure:
         """Ring and plate matrices at load ``fz`` [N] and spin [rad/s]."""
         return build_structure(self.tyre, fz, spin)
+
+    def stepping_matrices(self, fz: float, spin: float, dt: float
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Mass, damping and Newmark effective-stiffness inverse for a step (cached)."""
+        key = (round(fz, 6), round(spin, 9), dt)
+        if key not in self._stepping:
+            if len(self._stepping) > 64:
+                self._stepping.clear()
+            structure = self.structure(fz, spin)
+            self._stepping[key] = (structure.mass, structure.damping,
+                                   structure.effective_inverse(dt))
+        return self._stepping[key]
 
     def footprint(self, fz: float, tilt: float = 0.0,
                   worn_rows: np.ndarray | None = None) -> Footprint:

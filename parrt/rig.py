@@ -199,12 +199,13 @@ def edge_band(model: TyreModel) -> float:
 def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_steps: int,
              dt: float, rigid: bool, ring_tilt: float,
              kernel=kernels.advance_tyre) -> tuple[np.ndarray, np.ndarray]:
-    footprint = model.footprint(condition.fz, condition.camber + ring_tilt)
+    # the footprint follows the ring's tilt in steps of 1e-4 rad (0.006 deg), so that a
+    # steady run reuses it
+    footprint = model.footprint(condition.fz, round(condition.camber + ring_tilt, 4))
     grid = model.grid
     radius = model.rolling_radius(condition.fz)
     spin = condition.spin(radius)
     hub_vx, hub_vy = condition.hub_velocity
-    structure = model.structure(condition.fz, spin)
     totals = np.zeros((n_steps, N_TOTALS))
     states = np.zeros((n_steps, N_STRUCTURE))
     kernel(
@@ -219,8 +220,8 @@ def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_step
         model.friction_table, model.wear_code, model.wear_params, model.rho,
         model.tyre.values["land_ratio"],
         -footprint.x0, radius, hub_vx, hub_vy, spin, condition.camber + ring_tilt, rigid,
-        state.displacement, state.velocity, state.acceleration, structure.mass,
-        structure.damping, structure.effective_inverse(dt), totals, states)
+        state.displacement, state.velocity, state.acceleration,
+        *model.stepping_matrices(condition.fz, spin, dt), totals, states)
     _check_finite(totals, condition)
     return totals, states
 
