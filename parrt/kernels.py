@@ -174,11 +174,12 @@ def sliding_speed(code, params, table, factor, normal_force, admittance, drive, 
     Newton in ``z = ln s`` (rubber friction laws are smooth in the logarithm of speed; Savkoor's
     is a Gaussian there, evaluated in closed form, Huemer's comes from its
     :func:`friction_table`) from the brush's previous sliding speed, or else from the speed the
-    static coefficient alone would give, kept by bisection inside the bracket ``[s_hi e^-60, s_hi]`` with
-    ``s_hi = drive/admittance``, which holds a root whenever the brush slides (``drive`` exceeds
-    the static limit) and the law's coefficient at the bracket's bottom is below the drive;
-    where it is not (Huemer, creeping slower than the table), :func:`creep_limited` balances the
-    drive. Deterministic, so the numpy twin finds the same root.
+    static coefficient alone would give, kept by bisection inside the bracket ``[s_hi e^-60,
+    s_hi]`` with ``s_hi = drive/admittance``, which holds a root whenever the brush slides
+    (``drive`` exceeds the static limit) and the law's coefficient at the bracket's bottom is
+    below the drive; where it is not (Huemer, creeping slower than the table),
+    :func:`creep_limited` balances the drive. Deterministic, so the numpy twin finds the same
+    root.
 
     Parameters
     ----------

@@ -208,12 +208,27 @@ def tabulated_coefficient(table: np.ndarray, factor, z) -> tuple[np.ndarray, np.
     return factor * value, factor * slope
 
 
+def _shape_in_log_speed(code: int, params: np.ndarray, table: np.ndarray, factor, z
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """What the solve iterates on: Savkoor's law in closed form in ``z = ln s`` (a Gaussian in
+    ``log10 s``), the others from their table."""
+    if code == SAVKOOR:
+        mu_0, mu_m, v_m, h = params[0], params[1], params[2], params[3]
+        offset = z - np.log(v_m)
+        width = h * h / np.log(10.0) ** 2
+        bell = np.exp(-width * offset * offset)
+        span = factor * (mu_m - mu_0)
+        return factor * mu_0 + span * bell, -2.0 * width * offset * span * bell
+    return tabulated_coefficient(table, factor, z)
+
+
 def sliding_speed(code: int, params: np.ndarray, table: np.ndarray, factor, normal_force,
                   admittance, drive, guess) -> tuple[np.ndarray, np.ndarray]:
     """Sliding speed solving ``admittance s + mu_d(p, s) F_n = drive``, element by element.
 
     Coulomb and none have a speed-independent ``mu_d``: ``s = max((drive - mu_d F_n)/Y, 0)``.
-    The rubber laws are solved by Newton in ``z = ln s`` on the tabulated law: start from
+    The rubber laws are solved by Newton in ``z = ln s`` (Savkoor's in closed form, Huemer's on
+    its table): start from
     ``ln(guess)`` if the brush was sliding, else from the speed the static coefficient alone
     gives, else one below the top of the bracket ``(z_hi - 60, z_hi]`` with
     ``z_hi = ln(drive / Y)``; the start is clipped to ``[z_lo + 1, z_hi]``. Each iterate moves
@@ -263,7 +278,7 @@ def sliding_speed(code: int, params: np.ndarray, table: np.ndarray, factor, norm
             break
         za = z[active]
         s = np.exp(za)
-        mu, dmu_dz = tabulated_coefficient(table, factor[active], za)
+        mu, dmu_dz = _shape_in_log_speed(code, params, table, factor[active], za)
         residual = admittance[active] * s + mu * normal_force[active] - drive[active]
         exact = residual == 0.0
         if exact.any():
@@ -285,7 +300,7 @@ def sliding_speed(code: int, params: np.ndarray, table: np.ndarray, factor, norm
         active = active[~(done | exact)]
     if active.size:
         speed[active] = np.exp(z[active])
-        mu_out[active] = tabulated_coefficient(table, factor[active], z[active])[0]
+        mu_out[active] = _shape_in_log_speed(code, params, table, factor[active], z[active])[0]
     # a brush the law lets creep slower than the table mobilises just what balances its drive
     exceeds = mu_out * normal_force > drive
     mu_out = np.where(exceeds, (drive - admittance * speed) / normal_force, mu_out)
