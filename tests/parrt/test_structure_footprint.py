@@ -1,0 +1,134 @@
+"""Rigid ring and footprint respond to what they must: load, pressure, camber, EJ, wear."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from parrt.footprint import solve_footprint
+from parrt.grid import build_grid
+from parrt.kernels import N_STRUCTURE, RING_CAMBER, RING_YAW, newmark_step
+from parrt.ring import build_structure, lateral_stiffness, scaled_elements
+
+FZ = 4500.0
+
+
+def test_undamped_ring_with_gyroscopic_terms_conserves_energy(reference_tyre):
+    """Gyroscopic coupling does no work; the trapezoidal rule keeps the energy of the free,
+    undamped structure to round-off."""
+    undamped = reference_tyre.replace(**{name: 0.0 for name in (
+        "R_sx", "R_sy", "R_sz", "R_sc", "R_st", "R_sw", "R_rz", "R_rx", "R_rc", "R_rt")})
+    structure = build_structure(undamped, FZ, spin=60.0)
+    gyro = structure.damping
+    assert np.allclose(gyro, -gyro.T) and np.abs(gyro).max() > 0.0
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=N_STRUCTURE) * 1e-3
+    v = rng.normal(size=N_STRUCTURE) * 1e-2
+    a = np.linalg.solve(structure.mass, -structure.stiffness @ q - gyro @ v)
+    dt = 1e-4
+    inverse = structure.effective_inverse(dt)
+
+    def energy():
+        return 0.5 * v @ structure.mass @ v + 0.5 * q @ structure.stiffness @ q
+
+    start = energy()
+    for _ in range(2000):
+        newmark_step(q, v, a, np.zeros(N_STRUCTURE), structure.mass, gyro, inverse, dt)
+    assert energy() == pytest.approx(start, rel=1e-9)
+
+
+def test_spinning_ring_couples_camber_and_yaw(reference_tyre):
+    structure = build_structure(reference_tyre, FZ, spin=60.0)
+    expected = reference_tyre["ring_spin_inertia"] * 60.0
+    assert structure.damping[RING_CAMBER, RING_YAW] == pytest.approx(expected)
+    assert structure.damping[RING_YAW, RING_CAMBER] == pytest.approx(-expected)
+    still = build_structure(reference_tyre, FZ, spin=0.0)
+    assert still.damping[RING_CAMBER, RING_YAW] == 0.0
+
+
+def test_lateral_stiffness_is_the_series_of_its_springs(reference_tyre):
+    e = scaled_elements(reference_tyre, FZ)
+    radius = reference_tyre["unloaded_radius"]
+    series = 1.0 / (1.0 / e["K_sy"] + radius ** 2 / e["K_sc"] + 1.0 / e["K_rx"])
+    assert lateral_stiffness(reference_tyre, FZ) == pytest.approx(series, rel=1e-10)
+
+
+def test_stiffness_follows_load_and_pressure(reference_tyre):
+    base = scaled_elements(reference_tyre, reference_tyre["reference_load"])
+    heavier = scaled_elements(reference_tyre, 2.0 * reference_tyre["reference_load"])
+    assert heavier["K_rx"] / base["K_rx"] == pytest.approx(2.0 ** reference_tyre["load_exponent"])
+    assert heavier["K_sy"] == base["K_sy"]
+    softer = scaled_elements(reference_tyre.replace(inflation_pressure=1.8e5),
+                             reference_tyre["reference_load"])
+    ratio = (1.8e5 / reference_tyre["reference_pressure"]) ** reference_tyre["pressure_exponent"]
+    assert softer["K_sy"] / base["K_sy"] == pytest.approx(ratio)
+
+
+def footprint(tyre, fz=FZ, tilt=0.0, worn=None):
+    grid = build_grid(tyre)
+    return grid, solve_footprint(tyre, grid.y_centres, grid.y_widths, fz, tilt, worn)
+
+
+def total(grid, fp):
+    return float(np.sum(fp.pressure * grid.y_widths[None, :]) * fp.dx)
+
+
+def test_footprint_carries_the_load_and_lengthens_with_it(reference_tyre):
+    lengths = []
+    for fz in (3000.0, 4500.0, 6000.0):
+        grid, fp = footprint(reference_tyre, fz)
+        assert total(grid, fp) == pytest.approx(fz, rel=1e-12)
+        lengths.append(fp.length.max())
+    assert lengths[0] < lengths[1] < lengths[2]
+    # the secant stiffness at the reference load is K_rz
+    _, fp = footprint(reference_tyre, reference_tyre["reference_load"])
+    assert reference_tyre["reference_load"] / fp.penetration == pytest.approx(
+        reference_tyre["K_rz"], rel=1e-6)
+
+
+def test_higher_inflation_shortens_the_patch(reference_tyre):
+    _, low = footprint(reference_tyre.replace(inflation_pressure=1.8e5))
+    _, high = footprint(reference_tyre.replace(inflation_pressure=2.6e5))
+    assert high.length.max() < low.length.max()
+
+
+def test_stiffer_belt_shortens_contact_and_raises_edge_pressure(reference_tyre):
+    _, soft = footprint(reference_tyre.replace(EJ=0.1))
+    _, stiff = footprint(reference_tyre.replace(EJ=1.0))
+    centre = soft.pressure.shape[1] // 2
+    assert stiff.length[centre] < soft.length[centre]
+    assert stiff.pressure[:, centre].max() > soft.pressure[:, centre].max()
+
+
+def test_positive_camber_loads_the_minus_y_shoulder(reference_tyre):
+    grid, fp = footprint(reference_tyre, tilt=math.radians(3.0))
+    moment = float(np.sum(fp.pressure * (grid.y_widths * grid.y_centres)[None, :]) * fp.dx)
+    assert moment < 0.0
+    assert fp.length[0] > fp.length[-1]
+
+
+def test_worn_centre_moves_pressure_to_the_shoulders(reference_tyre):
+    grid, new = footprint(reference_tyre)
+    worn = 1.5e-3 * np.cos(np.pi * grid.y_centres / reference_tyre["tread_width"]) ** 2
+    _, used = footprint(reference_tyre, worn=worn)
+    centre, shoulder = grid.n_y // 2, 0
+    assert used.pressure[:, centre].sum() < new.pressure[:, centre].sum()
+    assert used.pressure[:, shoulder].sum() > new.pressure[:, shoulder].sum()
+
+
+def test_external_pressure_map_is_read_and_scaled(reference_tyre, tmp_path):
+    x = np.linspace(-0.07, 0.07, 29)
+    y = np.linspace(-0.07, 0.07, 8)
+    p = np.outer(np.clip(1 - (x / 0.07) ** 2, 0, None), np.ones(y.size)) * 3e5
+    path = tmp_path / "map.csv"
+    rows = [",".join(["x"] + [f"{v:.6f}" for v in y])]
+    rows += [",".join([f"{xi:.6f}"] + [f"{v:.3f}" for v in row]) for xi, row in zip(x, p,
+                                                                                strict=True)]
+    path.write_text("\n".join(rows) + "\n")
+    tyre = reference_tyre.with_law("footprint", "external", file=str(path))
+    grid, fp = footprint(tyre, 3000.0)
+    assert total(grid, fp) == pytest.approx(3000.0, rel=1e-12)
+    assert fp.length.max() == pytest.approx(0.14, abs=0.004)
+    assert np.all(fp.pressure.max(axis=0) > 0.0)
