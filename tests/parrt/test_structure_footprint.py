@@ -120,7 +120,7 @@ def test_worn_centre_moves_pressure_to_the_shoulders(reference_tyre):
 
 def test_external_pressure_map_is_read_and_scaled(reference_tyre, tmp_path):
     x = np.linspace(-0.07, 0.07, 29)
-    y = np.linspace(-0.07, 0.07, 8)
+    y = np.linspace(-0.08, 0.08, 9)  # covers the outer rows (tread half-width 72.5 mm)
     p = np.outer(np.clip(1 - (x / 0.07) ** 2, 0, None), np.ones(y.size)) * 3e5
     path = tmp_path / "map.csv"
     rows = [",".join(["x"] + [f"{v:.6f}" for v in y])]
