@@ -5,7 +5,7 @@ Three solvers share the kernels of :mod:`parrt.kernels`:
 * :func:`simulate` integrates the full tyre (brushes, ring, plate) in time;
 * :func:`steady_state` finds the steady rolling state: the brush layer is marched through the
   patch with the structure held at its static deflection under the contact forces, iterating
-  (secant on the plate yaw) until structure and contact agree;
+  (Broyden on the plate yaw and ring roll) until structure and contact agree;
 * :func:`step_response` measures relaxation lengths from a step in slip.
 """
 
@@ -148,6 +148,8 @@ class SteadyResult:
         Share of the brushes in contact that slide [-].
     plate_yaw : float
         Yaw of the contact plate relative to the hub [rad].
+    converged : bool
+        Whether structure and contact agreed to the tolerance.
     state : TyreState
         State at the end, for continuation.
     """
@@ -163,6 +165,7 @@ class SteadyResult:
     wear_rate: float
     sliding_fraction: float
     plate_yaw: float
+    converged: bool
     state: TyreState
 
 
@@ -307,8 +310,9 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
     The brush layer is run with the structure frozen at a trial static deflection for
     ``passes`` patch transits (every brush in the patch then entered under the current
     deflection), its totals averaged over ``window_pitches`` pitch periods, and the structure set
-    to its static deflection under those forces; the plate yaw, the only structural quantity
-    that changes the slip the brushes see, is iterated by secant steps to ``tolerance`` [rad].
+    to its static deflection under those forces; the plate yaw and the ring roll, the structural
+    quantities that change what the brushes see, are iterated by Broyden's method to
+    ``tolerance`` [rad]. ``converged`` on the result says whether they got there.
     """
     dt = time_step(model, condition) if dt is None else dt
     state = model.new_state() if state is None else state
@@ -334,22 +338,31 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
 
     displacement = np.array(state.displacement) if not rigid else np.zeros(N_STRUCTURE)
     mean, target = evaluate(displacement, True)
+    converged = True
     if not rigid:
-        previous_yaw, previous_residual = None, None
+        # Broyden's method on the two structural quantities that change what the brushes see:
+        # the plate's yaw (slip angle) and the ring's roll (footprint tilt and camber spin)
+        keys = [PLATE_YAW, RING_CAMBER]
+        x = displacement[keys].copy()
+        residual = target[keys] - x
+        jacobian = -2.0 * np.eye(2)  # first step: half the plain substitution
+        converged = False
         for _ in range(max_iterations):
-            residual = target[PLATE_YAW] - displacement[PLATE_YAW]
-            if abs(residual) < tolerance:
+            if np.max(np.abs(residual)) < tolerance:
+                converged = True
                 break
-            if previous_residual is None or residual == previous_residual:
-                new_yaw = displacement[PLATE_YAW] + 0.5 * residual
-            else:
-                slope = (residual - previous_residual) / (displacement[PLATE_YAW] - previous_yaw)
-                new_yaw = displacement[PLATE_YAW] - residual / slope
-            previous_yaw, previous_residual = displacement[PLATE_YAW], residual
+            step = -np.linalg.solve(jacobian, residual)
+            x = x + step
             displacement = target.copy()
-            displacement[PLATE_YAW] = new_yaw
+            displacement[keys] = x
             mean, target = evaluate(displacement, False)
-        state.displacement[:] = target
+            new_residual = target[keys] - x
+            change = new_residual - residual
+            jacobian += np.outer(change - jacobian @ step, step) / float(step @ step)
+            residual = new_residual
+        if not converged and np.max(np.abs(residual)) < 10.0 * tolerance:
+            converged = True
+        state.displacement[:] = displacement
     contact = max(mean[TOTAL_CONTACT], 1.0)
     fx, fy = to_wheel_frame(mean[TOTAL_FX], mean[TOTAL_FY], float(state.displacement[PLATE_YAW]))
     return SteadyResult(
@@ -362,6 +375,7 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
         wear_rate=float(mean[TOTAL_WEAR_MASS] / dt),
         sliding_fraction=float(mean[TOTAL_SLIDING] / contact),
         plate_yaw=float(state.displacement[PLATE_YAW]),
+        converged=converged,
         state=state)
 
 

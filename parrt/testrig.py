@@ -113,6 +113,10 @@ def characterise_load(tyre: TyreParameters, grid: TableGrid, fz: float
                                          fz)
                 dt = time_step(model, condition, TABLE_STEPS_PER_PITCH)
                 result = steady_state(model, condition, state=state, dt=dt, tolerance=2e-5)
+                if not result.converged:
+                    raise FloatingPointError(
+                        f"steady state did not converge at {condition}: the structure and the "
+                        "contact disagree; check the structural stiffnesses")
                 state = result.state
                 if abs(alpha) == np.min(np.abs(alphas)):
                     row_state = state.copy()

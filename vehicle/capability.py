@@ -15,36 +15,58 @@ from vehicle.parameters import VehicleParameters
 from vehicle.tyre import TableTyre
 
 
-def roll_gradient(v: VehicleParameters) -> float:
-    """Steady roll angle per lateral acceleration [rad s2 m-1] (ISO: + in a left turn)."""
+def roll_response(v: VehicleParameters, ay: float | np.ndarray) -> dict:
+    """Steady roll and lateral load transfer at ``ay`` [m/s2], tyre compliance included.
+
+    The quasi-static formula (Milliken & Milliken 1995, ch. 18; Gillespie 1992, ch. 7) with the
+    suspension roll stiffness ``S`` of each axle in series with its tyres ``T = k_t t**2 / 2``:
+    the geometric (roll-centre) and unsprung moments ``G = ay (m_s l_o / l h_rc + 2 m_u r_l)``
+    go straight to the tyres, the elastic moment through the suspension; body roll ``phi``
+    balances ``m_s h' (ay + g phi)``::
+
+        phi = (m_s h' ay + sum S G / (S + T)) / (sum S T / (S + T) - m_s g h')
+        dW = (S (T phi - G) / (S + T) + G) / t
+
+    Returns
+    -------
+    dict
+        ``phi`` body roll [rad] (+ in a left turn), ``suspension_roll`` per axle [rad]
+        (front, rear), ``transfer`` per axle [N] (load moved to the outer wheel).
+    """
+    ay = np.asarray(ay, dtype=float)
+    a, b, wb = v["cg_to_front_axle"], v.cg_to_rear_axle, v["wheelbase"]
+    m_s, r_l = v.sprung_mass, v["loaded_radius"]
     h_arm = v.sprung_cg_height - v.roll_axis_height
-    k_total = v["roll_stiffness_front"] + v["roll_stiffness_rear"]
-    return v.sprung_mass * h_arm / (k_total - v.sprung_mass * v["gravity"] * h_arm)
+    axles = []
+    for axle, share in (("front", b / wb), ("rear", a / wb)):
+        t = v[f"track_{axle}"]
+        susp = v[f"roll_stiffness_{axle}"]
+        tyres = 0.5 * v["tyre_vertical_stiffness"] * t * t
+        direct = ay * (m_s * share * v[f"roll_centre_height_{axle}"]
+                       + 2.0 * v[f"unsprung_mass_{axle}"] * r_l)
+        axles.append((t, susp, tyres, direct))
+    num = m_s * h_arm * ay + sum(s * g / (s + k) for _, s, k, g in axles)
+    den = sum(s * k / (s + k) for _, s, k, _ in axles) - m_s * v["gravity"] * h_arm
+    phi = num / den
+    transfer, suspension = [], []
+    for t, s, k, g in axles:
+        phi_tyres = (s * phi + g) / (s + k)
+        suspension.append(phi - phi_tyres)
+        transfer.append((s * (phi - phi_tyres) + g) / t)
+    return {"phi": phi, "suspension_roll": tuple(suspension), "transfer": tuple(transfer)}
+
+
+def roll_gradient(v: VehicleParameters) -> float:
+    """Steady body roll per lateral acceleration [rad s2 m-1] (ISO: + in a left turn)."""
+    return float(roll_response(v, 1.0)["phi"])
 
 
 def lateral_load_transfer(v: VehicleParameters, ay: float | np.ndarray) -> tuple:
     """Load moved to the outer wheel of each axle [N] in steady cornering at ``ay`` [m/s2].
 
-    The quasi-static formula (Milliken & Milliken 1995, ch. 18; Gillespie 1992, ch. 7): elastic
-    transfer shared by the roll stiffnesses, geometric transfer through the roll centres, direct
-    transfer of the unsprung masses::
-
-        dW_f = ay / t_f * (K_f * phi / ay + m_s * b / l * h_f + 2 m_uf * r_l)
-
-    Returns
-    -------
-    (front, rear)
-        Positive values load the right wheels when ``ay`` > 0 (a left turn).
+    See :func:`roll_response`. Positive values load the right wheels when ``ay`` > 0.
     """
-    ay = np.asarray(ay, dtype=float)
-    phi = roll_gradient(v) * ay
-    a, b, l = v["cg_to_front_axle"], v.cg_to_rear_axle, v["wheelbase"]
-    m_s, r_l = v.sprung_mass, v["loaded_radius"]
-    front = (v["roll_stiffness_front"] * phi + m_s * ay * b / l * v["roll_centre_height_front"]
-             + 2.0 * v["unsprung_mass_front"] * ay * r_l) / v["track_front"]
-    rear = (v["roll_stiffness_rear"] * phi + m_s * ay * a / l * v["roll_centre_height_rear"]
-            + 2.0 * v["unsprung_mass_rear"] * ay * r_l) / v["track_rear"]
-    return front, rear
+    return roll_response(v, ay)["transfer"]
 
 
 def wheel_loads(v: VehicleParameters, ax: float | np.ndarray, ay: float | np.ndarray
@@ -72,9 +94,9 @@ class AxleLinear:
     trail : float
         Pneumatic trail [m].
     roll_steer : float
-        Axle steer (+ left) per roll angle [-].
+        Axle steer (+ left) per lateral acceleration [rad s2 m-1].
     roll_camber : float
-        Inclination (ISO) of each wheel per roll angle [-].
+        Inclination (ISO) of each wheel per lateral acceleration [rad s2 m-1].
     """
 
     cornering_stiffness: float
@@ -92,29 +114,33 @@ def axle_linear(v: VehicleParameters, tyre: TableTyre, axle: str) -> AxleLinear:
     c_alpha = tyre.cornering_stiffness(fz, -camber) + tyre.cornering_stiffness(fz, camber)
     c_gamma = 2.0 * tyre.camber_stiffness(fz)
     half_track = 0.5 * v[f"track_{axle}"]
+    roll = roll_response(v, 1.0)
+    travel = half_track * roll["suspension_roll"][0 if axle == "front" else 1]
     return AxleLinear(c_alpha, c_gamma, tyre.pneumatic_trail(fz),
-                      v[f"toe_gain_{axle}"] * half_track,
-                      1.0 + v[f"camber_gain_{axle}"] * half_track)
+                      v[f"toe_gain_{axle}"] * travel,
+                      float(roll["phi"]) + v[f"camber_gain_{axle}"] * travel)
 
 
 def understeer_gradient(v: VehicleParameters, tyre: TableTyre) -> float:
     """Linear single-track understeer gradient ``d steer / d ay`` [rad s2 m-1].
 
     From the axle cornering stiffnesses of the table at static load, with the pneumatic trails
-    in the yaw balance, roll steer and roll camber (docs/vehicle.md derives it)::
+    in the yaw balance, roll steer ``e`` and roll camber ``g`` per lateral acceleration, the
+    axle camber stiffnesses ``G``, and the yaw moment ``-f_r m h ay`` of the rolling resistance
+    of the loaded outer wheels (docs/vehicle.md derives it)::
 
-        K = m (b + t_r) / (l' C_f) - m (a - t_f) / (l' C_r)
-            + k_phi (G_f / C_f - G_r / C_r + e_r - e_f),   l' = l + t_r - t_f
+        K = m (b + t_r + f_r h) / (l' C_f) - m (a - t_f - f_r h) / (l' C_r)
+            + G_f g_f / C_f - G_r g_r / C_r + e_r - e_f,   l' = l + t_r - t_f
     """
     f, r = axle_linear(v, tyre, "front"), axle_linear(v, tyre, "rear")
-    a, b, l, m = v["cg_to_front_axle"], v.cg_to_rear_axle, v["wheelbase"], v["mass"]
-    l_eff = l + r.trail - f.trail
-    tyres = (m * (b + r.trail) / (l_eff * f.cornering_stiffness)
-             - m * (a - f.trail) / (l_eff * r.cornering_stiffness))
-    g_f = f.camber_stiffness * f.roll_camber
-    g_r = r.camber_stiffness * r.roll_camber
-    roll = roll_gradient(v) * (g_f / f.cornering_stiffness - g_r / r.cornering_stiffness
-                               + r.roll_steer - f.roll_steer)
+    a, b, wb, m = v["cg_to_front_axle"], v.cg_to_rear_axle, v["wheelbase"], v["mass"]
+    l_eff = wb + r.trail - f.trail
+    rr_arm = v["rolling_resistance"] * v["cg_height"]
+    tyres = (m * (b + r.trail + rr_arm) / (l_eff * f.cornering_stiffness)
+             - m * (a - f.trail - rr_arm) / (l_eff * r.cornering_stiffness))
+    roll = (f.camber_stiffness * f.roll_camber / f.cornering_stiffness
+            - r.camber_stiffness * r.roll_camber / r.cornering_stiffness
+            + r.roll_steer - f.roll_steer)
     return float(tyres + roll)
 
 
@@ -151,9 +177,9 @@ def _resistance(v: VehicleParameters, speed, ay, limits: Limits):
     """Drag, rolling resistance and cornering drag (lateral force times slip angle) [N]."""
     drag = 0.5 * v["air_density"] * v["drag_area"] * speed**2
     rolling = v["rolling_resistance"] * v["mass"] * v["gravity"]
-    a, b, l = v["cg_to_front_axle"], v.cg_to_rear_axle, v["wheelbase"]
-    f_front = v["mass"] * ay * b / l
-    f_rear = v["mass"] * ay * a / l
+    a, b, wb = v["cg_to_front_axle"], v.cg_to_rear_axle, v["wheelbase"]
+    f_front = v["mass"] * ay * b / wb
+    f_rear = v["mass"] * ay * a / wb
     cornering = f_front**2 / limits.axle_stiffness[0] + f_rear**2 / limits.axle_stiffness[1]
     return drag + rolling + cornering
 
@@ -161,9 +187,9 @@ def _resistance(v: VehicleParameters, speed, ay, limits: Limits):
 def lateral_usage(v: VehicleParameters, limits: Limits, ax, ay) -> np.ndarray:
     """Largest share of an axle's peak lateral force that ``ax``, ``ay`` need [-]."""
     loads = wheel_loads(v, ax, ay)
-    a, b, l = v["cg_to_front_axle"], v.cg_to_rear_axle, v["wheelbase"]
-    need_f = np.abs(v["mass"] * np.asarray(ay) * b / l)
-    need_r = np.abs(v["mass"] * np.asarray(ay) * a / l)
+    a, b, wb = v["cg_to_front_axle"], v.cg_to_rear_axle, v["wheelbase"]
+    need_f = np.abs(v["mass"] * np.asarray(ay) * b / wb)
+    need_r = np.abs(v["mass"] * np.asarray(ay) * a / wb)
     cap_f = limits.peak(limits.peak_fy, loads[..., 0]) + limits.peak(limits.peak_fy,
                                                                       loads[..., 1])
     cap_r = limits.peak(limits.peak_fy, loads[..., 2]) + limits.peak(limits.peak_fy,
@@ -171,16 +197,17 @@ def lateral_usage(v: VehicleParameters, limits: Limits, ax, ay) -> np.ndarray:
     return np.maximum(need_f / cap_f, need_r / cap_r)
 
 
-def max_lateral(v: VehicleParameters, limits: Limits, ax=0.0) -> float:
+def max_lateral(v: VehicleParameters, limits: Limits, ax=0.0) -> np.ndarray | float:
     """Largest steady lateral acceleration [m/s2] the axles can hold at ``ax`` (bisection)."""
-    lo, hi = 0.0, 3.0 * v["gravity"]
-    for _ in range(50):
+    ax = np.asarray(ax, dtype=float)
+    lo = np.zeros_like(ax)
+    hi = np.full_like(ax, 3.0 * v["gravity"])
+    for _ in range(40):
         mid = 0.5 * (lo + hi)
-        if float(lateral_usage(v, limits, ax, mid)) <= 1.0:
-            lo = mid
-        else:
-            hi = mid
-    return lo
+        ok = lateral_usage(v, limits, ax, mid) <= 1.0
+        lo = np.where(ok, mid, lo)
+        hi = np.where(ok, hi, mid)
+    return lo[()] if lo.ndim == 0 else lo
 
 
 def _ellipse(usage):
@@ -248,3 +275,63 @@ def power_needed(v: VehicleParameters, limits: Limits, speed, ax, ay) -> np.ndar
     """Engine power [W] that ``ax`` at ``speed`` and ``ay`` needs."""
     force = v["mass"] * np.asarray(ax) + _resistance(v, speed, ay, limits)
     return force * np.asarray(speed) / v["driveline_efficiency"]
+
+
+def steady_steer(v: VehicleParameters, tyre: TableTyre, ay: np.ndarray) -> np.ndarray:
+    """Understeer steer angle ``delta - l / R`` [rad] of steady cornering at ``ay`` [m/s2].
+
+    The car's handling curve from the tyre table, with quasi-static load transfer, roll camber
+    and roll steer, axle forces from the yaw balance with the pneumatic trails and the
+    rolling-resistance yaw moment, no other longitudinal force: for each axle the slip angle
+    at which its two tyres give the axle's share of ``m ay`` is found by bisection. Where an
+    axle cannot give it, the slip angle of its largest force is used. Its slope at ``ay = 0``
+    is :func:`understeer_gradient`.
+    """
+    ay = np.atleast_1d(np.asarray(ay, dtype=float))
+    f_lin, r_lin = axle_linear(v, tyre, "front"), axle_linear(v, tyre, "rear")
+    a, b, wb, m = v["cg_to_front_axle"], v.cg_to_rear_axle, v["wheelbase"], v["mass"]
+    l_eff = wb + r_lin.trail - f_lin.trail
+    rr_arm = v["rolling_resistance"] * v["cg_height"]
+    out = np.zeros_like(ay)
+    for n, acc in enumerate(ay):
+        roll = roll_response(v, acc)
+        phi = float(roll["phi"])
+        loads = wheel_loads(v, 0.0, acc)
+        slips = []
+        for axle, force, first in (("front", m * acc * (b + r_lin.trail + rr_arm) / l_eff, 0),
+                                   ("rear", m * acc * (a - f_lin.trail - rr_arm) / l_eff, 2)):
+            half = 0.5 * v[f"track_{axle}"]
+            susp_roll = float(roll["suspension_roll"][0 if axle == "front" else 1])
+            wheels = []
+            for side, i in ((1.0, first), (-1.0, first + 1)):
+                travel = -side * half * susp_roll
+                camber = v[f"camber_{axle}"] + v[f"camber_gain_{axle}"] * travel
+                toe = v[f"toe_{axle}"] + v[f"toe_gain_{axle}"] * travel
+                wheels.append((loads[i], -side * camber + phi, -side * toe))
+            slips.append(_axle_slip(tyre, wheels, force))
+        out[n] = slips[1] - slips[0]
+    return out
+
+
+def _axle_slip(tyre: TableTyre, wheels, force: float) -> float:
+    """Axle slip angle (ISO) at which the wheels' Fy sum to ``force`` [N] (bisection)."""
+    def total(alpha: float) -> float:
+        return sum(tyre.forces(0.0, alpha - steer, fz, gamma)[1] for fz, gamma, steer in wheels)
+
+    grid = np.linspace(-0.25, 0.25, 101)
+    values = np.array([total(x) for x in grid])
+    # Fy falls with alpha near 0; search on the branch through the origin
+    lo_i = int(np.argmax(values))
+    hi_i = int(np.argmin(values))
+    lo, hi = grid[lo_i], grid[hi_i]
+    if force >= values[lo_i]:
+        return float(lo)
+    if force <= values[hi_i]:
+        return float(hi)
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        if total(mid) > force:
+            lo = mid
+        else:
+            hi = mid
+    return float(0.5 * (lo + hi))

@@ -40,6 +40,8 @@ class Finding:
         Acceleration asked and the car's limit there [m/s2] (magnitudes).
     detail : str
         What limits the car (friction, power with the power needed, torque).
+    speed_range : tuple of float
+        Lowest and highest target speed in the section [m/s].
     """
 
     section: str
@@ -49,14 +51,18 @@ class Finding:
     needed: float
     available: float
     detail: str
+    speed_range: tuple[float, float] = (0.0, 0.0)
 
     def message(self) -> str:
         """One line for the user."""
         what = {"lateral": "lateral acceleration", "drive": "longitudinal acceleration",
                 "brake": "deceleration"}[self.kind]
-        return (f"section {self.section}: needs {self.needed:.2f} m/s^2 {what} at "
-                f"{self.speed * KMH:.0f} km/h (s = {self.s:.0f} m); the car gives at most "
-                f"{self.available:.2f} m/s^2 there ({self.detail})")
+        lo, hi = (round(v * KMH) for v in self.speed_range)
+        speeds = f"{lo}-{hi} km/h" if lo != hi else f"{lo} km/h"
+        return (f"section {self.section} cannot be driven as asked: it needs "
+                f"{self.needed:.2f} m/s^2 {what} at {speeds}; at {self.speed * KMH:.0f} km/h "
+                f"(s = {self.s:.0f} m) the car gives at most {self.available:.2f} m/s^2 "
+                f"({self.detail})")
 
 
 def demand(path: SampledPath) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -68,7 +74,7 @@ def demand(path: SampledPath) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def check(path: SampledPath, vehicle: VehicleParameters, limits: cap.Limits) -> list[Finding]:
     """Findings for every section whose target the car cannot follow (worst point of each)."""
     speed, ax, ay = demand(path)
-    ay_max = np.array([cap.max_lateral(vehicle, limits, a) for a in np.clip(ax, -6.0, 6.0)])
+    ay_max = cap.max_lateral(vehicle, limits, np.clip(ax, -6.0, 6.0))
     drive, cause = cap.max_drive(vehicle, limits, speed, ay)
     brake = cap.max_brake(vehicle, limits, speed, ay)
     findings = []
@@ -76,30 +82,33 @@ def check(path: SampledPath, vehicle: VehicleParameters, limits: cap.Limits) -> 
         inside = np.flatnonzero((path.s >= s0) & (path.s < s1))
         if inside.size == 0:
             continue
+        span = (float(speed[inside].min()), float(speed[inside].max()))
         lat = np.abs(ay[inside]) - ay_max[inside]
         i = inside[np.argmax(lat)]
         if lat.max() > 0.0:
+            radius = 1.0 / abs(path.curvature[i]) if path.curvature[i] != 0.0 else np.inf
             findings.append(Finding(label, "lateral", float(path.s[i]), float(speed[i]),
                                     float(abs(ay[i])), float(ay_max[i]),
-                                    f"tyre friction at radius {1.0 / abs(path.curvature[i]):.0f} m"
-                                    if path.curvature[i] != 0.0 else "tyre friction"))
+                                    f"tyre friction on radius {radius:.0f} m", span))
+        # longitudinal: judged at the section's mid speed, where it asks on average
+        mid = inside[np.argmin(np.abs(speed[inside] - 0.5 * sum(span)))]
         lon = np.where(ax[inside] > 0.0, ax[inside] - drive[inside], 0.0)
-        i = inside[np.argmax(lon)]
         if lon.max() > 0.0:
+            i = mid if ax[mid] > drive[mid] else inside[np.argmax(lon)]
             detail = ("traction of the driven tyres", "axle torque limit",
                       "power")[int(cause[i])]
             if cause[i] == 2:
                 needed = cap.power_needed(vehicle, limits, speed[i], ax[i], ay[i])
-                detail = (f"power: it would need {needed / 1e3:.0f} kW of engine power, has "
-                          f"{vehicle['max_power'] / 1e3:.0f} kW")
+                detail = (f"power: {ax[i]:.2f} m/s^2 there would need {needed / 1e3:.0f} kW "
+                          f"of engine power, the car has {vehicle['max_power'] / 1e3:.0f} kW")
             findings.append(Finding(label, "drive", float(path.s[i]), float(speed[i]),
-                                    float(ax[i]), float(max(drive[i], 0.0)), detail))
+                                    float(ax[i]), float(max(drive[i], 0.0)), detail, span))
         dec = np.where(ax[inside] < 0.0, -ax[inside] - brake[inside], 0.0)
-        i = inside[np.argmax(dec)]
         if dec.max() > 0.0:
+            i = inside[np.argmax(dec)]
             findings.append(Finding(label, "brake", float(path.s[i]), float(speed[i]),
                                     float(-ax[i]), float(brake[i]),
-                                    "tyre friction with the brake split"))
+                                    "tyre friction with the brake split", span))
     return findings
 
 
@@ -113,7 +122,7 @@ def drivable_target(path: SampledPath, vehicle: VehicleParameters, limits: cap.L
     s, kappa = path.s, np.abs(path.curvature)
     v2_track = path.track_v2
     a_track = path.track_a
-    ay_lim = margin * cap.max_lateral(vehicle, limits)
+    ay_lim = margin * float(cap.max_lateral(vehicle, limits))
     with np.errstate(divide="ignore"):
         v2_cap = np.where(kappa > 0.0, ay_lim / np.maximum(kappa, 1e-12), np.inf)
     v2 = np.minimum(v2_track, v2_cap)
@@ -121,9 +130,8 @@ def drivable_target(path: SampledPath, vehicle: VehicleParameters, limits: cap.L
     drive, brake = _capability_grid(vehicle, limits)
     forward = v2.copy()
     for i in range(s.size - 1):
-        a = a_track[i]
-        if a > 0.0:
-            a = min(a, margin * drive(np.sqrt(forward[i]), forward[i] * kappa[i]))
+        # the car may always speed up at its limit: only the target and the limit cap it
+        a = margin * drive(np.sqrt(forward[i]), forward[i] * kappa[i])
         forward[i + 1] = min(v2[i + 1], max(forward[i] + 2.0 * ds[i] * a, 0.0))
     backward = forward.copy()
     for i in range(s.size - 2, -1, -1):

@@ -30,16 +30,16 @@ VP_F0 = 50  # 4 static suspension forces
 N_VP = 54
 
 # ---- packed driver parameters (vehicle.driver.pack) ----------------------------------------
-(DP_PREVIEW_TIME, DP_PREVIEW_MIN, DP_UNDERSTEER, DP_STEER_LAG, DP_SPEED_GAIN,
+(DP_PREVIEW_TIME, DP_PREVIEW_MIN, DP_HANDLING, DP_STEER_LAG, DP_SPEED_GAIN,
  DP_SPEED_INT_GAIN, DP_LONG_LAG, DP_SPEED_PREVIEW, DP_PATH_LIMIT, DP_MAX_STEER,
- DP_HOLD_BRAKE) = range(11)
-N_DP = 11
+ DP_HOLD_BRAKE, DP_PATH_INT_GAIN, DP_YAW_DAMPING, DP_FF_TIME) = range(14)
+N_DP = 14
 
 # ---- state vector ---------------------------------------------------------------------------
 (S_X, S_Y, S_PSI, S_U, S_V, S_R, S_Z, S_W, S_PHI, S_P, S_TH, S_Q) = range(12)
 S_ZW, S_ZWD, S_OM, S_XIX, S_XIY = 12, 16, 20, 24, 28  # 4 wheels each
-S_DELTA, S_FCMD, S_IV = 32, 33, 34
-N_STATE = 35
+S_DELTA, S_FCMD, S_IV, S_IY = 32, 33, 34, 35
+N_STATE = 36
 
 # ---- accelerations --------------------------------------------------------------------------
 A_AX, A_AY, A_UD, A_VD, A_RD, A_ZDD, A_PDD, A_QDD = range(8)
@@ -318,6 +318,14 @@ def advance(state, wq, acc, vp, dt):
 
 
 @njit(cache=True)
+def _segment_t(px, py, x, y, j):
+    """Position of the projection of (x, y) along segment ``j`` (0 start, 1 end)."""
+    dx = px[j + 1] - px[j]
+    dy = py[j + 1] - py[j]
+    return ((x - px[j]) * dx + (y - py[j]) * dy) / (dx * dx + dy * dy)
+
+
+@njit(cache=True)
 def project(ps, px, py, ph, x, y, j):
     """Project (x, y) on the sampled path near segment ``j``.
 
@@ -328,16 +336,16 @@ def project(ps, px, py, ph, x, y, j):
     """
     n = ps.shape[0]
     while True:
-        dx = px[j + 1] - px[j]
-        dy = py[j + 1] - py[j]
-        seg2 = dx * dx + dy * dy
-        t = ((x - px[j]) * dx + (y - py[j]) * dy) / seg2
-        if t > 1.0 and j < n - 2:
+        t = _segment_t(px, py, x, y, j)
+        if t > 1.0 and j < n - 2 and _segment_t(px, py, x, y, j + 1) >= 0.0:
             j += 1
-        elif t < 0.0 and j > 0:
+        elif t < 0.0 and j > 0 and _segment_t(px, py, x, y, j - 1) <= 1.0:
             j -= 1
         else:
-            break
+            break  # on segment j, or in the wedge outside a vertex (t clamped below)
+    dx = px[j + 1] - px[j]
+    dy = py[j + 1] - py[j]
+    seg2 = dx * dx + dy * dy
     seg = np.sqrt(seg2)
     s = ps[j] + t * (ps[j + 1] - ps[j])
     offset = (dx * (y - py[j]) - dy * (x - px[j])) / seg
@@ -375,12 +383,15 @@ def speed_target(ps, pv2, pa, s):
 
 
 @njit(cache=True)
-def driver(state, ps, px, py, ph, pv2, pa, dp, vp, j):
+def driver(state, ps, px, py, ph, pk, pv2, pa, ff_ay, ff_u, dp, vp, j):
     """Preview steering and speed control.
 
     Steering: a pure-pursuit arc from the centre of gravity, tangent to its velocity, through
     the path point ``preview_min + preview_time * u`` ahead; road-wheel angle
-    ``(l + K_u u**2) kappa_arc`` with the driver's estimate ``K_u`` of the understeer gradient.
+    ``l kappa_arc + h U(u**2 kappa_arc)``, with ``U(ay)`` the car's steady understeer steer
+    (``ff_ay``, ``ff_u``, tabulated for ay >= 0, odd) and ``h`` the share of it the driver
+    anticipates, less ``k_iy`` times the time integral of the path offset, plus ``k_r`` times
+    the yaw-rate shortfall ``u kappa_arc - r`` (damps the yaw overshoot at a curve entry).
     Speed: the target speed and acceleration ``speed_preview * u`` ahead; force demand
     ``m (a_target + k_p e_v + k_i int e_v) + drag + rolling resistance``.
 
@@ -400,8 +411,23 @@ def driver(state, ps, px, py, ph, pv2, pa, dp, vp, j):
     dx = c * (xp - state[S_X]) + sn * (yp - state[S_Y])
     dy = -sn * (xp - state[S_X]) + c * (yp - state[S_Y])
     kappa_arc = 2.0 * dy / (dx * dx + dy * dy)
+    if dp[DP_FF_TIME] > 0.0:
+        # the same arc from the path point at s along the path heading: what the path itself
+        # curves; the car's arc minus it is the correction of the car's error
+        x0, y0 = path_point(ps, px, py, ph, s, j)
+        c0 = np.cos(heading)
+        s0 = np.sin(heading)
+        dx0 = c0 * (xp - x0) + s0 * (yp - y0)
+        dy0 = -s0 * (xp - x0) + c0 * (yp - y0)
+        jj, w = locate(ps, s + dp[DP_FF_TIME] * max(u, 0.0))
+        kappa_ff = pk[jj] + w * (pk[jj + 1] - pk[jj])
+        kappa_arc = kappa_ff + kappa_arc - 2.0 * dy0 / (dx0 * dx0 + dy0 * dy0)
     wheelbase = vp[VP_A] + vp[VP_B]
-    steer = (wheelbase + dp[DP_UNDERSTEER] * u * u) * kappa_arc
+    a_cmd = u * u * kappa_arc
+    under = np.interp(abs(a_cmd), ff_ay, ff_u)
+    steer = wheelbase * kappa_arc + dp[DP_HANDLING] * (under if a_cmd >= 0.0 else -under) \
+        - dp[DP_PATH_INT_GAIN] * state[S_IY] \
+        + dp[DP_YAW_DAMPING] * (max(u, 0.0) * kappa_arc - state[S_R])
     steer = min(max(steer, -dp[DP_MAX_STEER]), dp[DP_MAX_STEER])
     vt, at = speed_target(ps, pv2, pa, s + dp[DP_SPEED_PREVIEW] * max(u, 0.0))
     ev = vt - u
@@ -436,8 +462,8 @@ def actuators(f_cmd, u, om_front, vp):
 
 
 @njit(cache=True)
-def simulate(state, vp, dp, kg, ag, zg, cg, values, sgz, sgy, sgx, ps, px, py, ph, pv2, pa,
-             psec, dt, t_max, hold_time, every, record):
+def simulate(state, vp, dp, kg, ag, zg, cg, values, sgz, sgy, sgx, ps, px, py, ph, pk, pv2,
+             pa, psec, ff_ay, ff_u, dt, t_max, hold_time, every, record):
     """Drive the car along the path until it has stopped at the end and held for ``hold_time``.
 
     ``state`` is advanced in place; every ``every`` steps a row of ``record``
@@ -462,8 +488,8 @@ def simulate(state, vp, dp, kg, ag, zg, cg, values, sgz, sgy, sgx, ps, px, py, p
     offset = 0.0
     for k in range(n_steps + 1):
         t = k * dt
-        steer_des, force_des, j, s, offset, e_psi, vt, at = driver(state, ps, px, py, ph, pv2,
-                                                                    pa, dp, vp, j)
+        steer_des, force_des, j, s, offset, e_psi, vt, at = driver(
+            state, ps, px, py, ph, pk, pv2, pa, ff_ay, ff_u, dp, vp, j)
         if not hold and s >= s_end - 1.0 and abs(state[S_U]) < 0.05:
             hold = True
             t_stop = t
@@ -475,7 +501,9 @@ def simulate(state, vp, dp, kg, ag, zg, cg, values, sgz, sgy, sgx, ps, px, py, p
         vehicle_forces(state, t_axle, t_brake, vp, kg, ag, zg, cg, values, sgz, sgy, sgx, wq,
                        acc)
         if k % every == 0 and rows < record.shape[0]:
-            _record(record[rows], t, state, wq, acc, s, offset, e_psi, vt, at, psec, ps)
+            vt_here, at_here = speed_target(ps, pv2, pa, s)
+            _record(record[rows], t, state, wq, acc, s, offset, e_psi, vt_here, at_here, psec,
+                    ps)
             rows += 1
         if not (np.isfinite(state[S_U]) and np.isfinite(state[S_R])
                 and np.isfinite(state[S_PHI]) and np.isfinite(acc[A_RD])
@@ -490,6 +518,8 @@ def simulate(state, vp, dp, kg, ag, zg, cg, values, sgz, sgy, sgx, ps, px, py, p
         state[S_FCMD] += dt / dp[DP_LONG_LAG] * (force_des - state[S_FCMD])
         if not saturated:
             state[S_IV] += dt * (vt - state[S_U])
+        if abs(steer_des) < dp[DP_MAX_STEER]:
+            state[S_IY] += dt * offset
     return TIMEOUT, rows, n_steps * dt, s, offset, t_stop
 
 

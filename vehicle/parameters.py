@@ -21,7 +21,7 @@ import numpy as np
 
 from parrt.inputs import InputError, key_line, load_yaml
 from parrt.parameters import Parameter
-from vehicle import kernels as K
+from vehicle import kernels as vk
 from vehicle.schema import read_groups
 
 _SRC = "vehicle model of seed 002, section 6.1 (14 DOF, quasi-static suspension)"
@@ -173,9 +173,9 @@ class VehicleParameters:
     @property
     def roll_axis_height(self) -> float:
         """Height of the roll axis under the centre of gravity [m]."""
-        a, l = self["cg_to_front_axle"], self["wheelbase"]
+        a, wb = self["cg_to_front_axle"], self["wheelbase"]
         hf, hr = self["roll_centre_height_front"], self["roll_centre_height_rear"]
-        return hf + (hr - hf) * a / l
+        return hf + (hr - hf) * a / wb
 
     def bar_rate(self, axle: str) -> float:
         """Anti-roll bar rate [N/m] (force per metre of left-right travel difference)."""
@@ -228,55 +228,55 @@ def load_vehicle(path: str | Path) -> VehicleParameters:
 def pack(vehicle: VehicleParameters) -> np.ndarray:
     """The float64 array of :mod:`vehicle.kernels` (``VP_*`` indices), derived values included."""
     v = vehicle
-    vp = np.zeros(K.N_VP)
-    vp[K.VP_M] = v["mass"]
-    vp[K.VP_MS] = v.sprung_mass
-    vp[K.VP_IXX] = v["roll_inertia"]
-    vp[K.VP_IYY] = v["pitch_inertia"]
-    vp[K.VP_IZZ] = v["yaw_inertia"]
-    vp[K.VP_A] = v["cg_to_front_axle"]
-    vp[K.VP_B] = v.cg_to_rear_axle
-    vp[K.VP_HS] = v.sprung_cg_height
-    vp[K.VP_TF] = v["track_front"]
-    vp[K.VP_TR] = v["track_rear"]
-    vp[K.VP_HRCF] = v["roll_centre_height_front"]
-    vp[K.VP_HRCR] = v["roll_centre_height_rear"]
-    vp[K.VP_KF] = v["wheel_rate_front"]
-    vp[K.VP_KR] = v["wheel_rate_rear"]
-    vp[K.VP_KBF] = v.bar_rate("front")
-    vp[K.VP_KBR] = v.bar_rate("rear")
-    vp[K.VP_CF] = v["damping_front"]
-    vp[K.VP_CR] = v["damping_rear"]
-    vp[K.VP_KT] = v["tyre_vertical_stiffness"]
-    vp[K.VP_CT] = v["tyre_vertical_damping"]
-    vp[K.VP_MUF] = v["unsprung_mass_front"]
-    vp[K.VP_MUR] = v["unsprung_mass_rear"]
-    vp[K.VP_RL] = v["loaded_radius"]
-    vp[K.VP_RE] = v["rolling_radius"]
-    vp[K.VP_IWF] = v["spin_inertia_front"]
-    vp[K.VP_IWR] = v["spin_inertia_rear"]
-    vp[K.VP_CAMF] = v["camber_front"]
-    vp[K.VP_CAMR] = v["camber_rear"]
-    vp[K.VP_CGF] = v["camber_gain_front"]
-    vp[K.VP_CGR] = v["camber_gain_rear"]
-    vp[K.VP_TOEF] = v["toe_front"]
-    vp[K.VP_TOER] = v["toe_rear"]
-    vp[K.VP_TGF] = v["toe_gain_front"]
-    vp[K.VP_TGR] = v["toe_gain_rear"]
-    vp[K.VP_TMAX] = v["max_axle_torque"]
-    vp[K.VP_PMAX] = v["max_power"] * v["driveline_efficiency"]
-    vp[K.VP_DRIVEF] = v["front_drive_share"]
-    vp[K.VP_TBMAX] = v["max_brake_torque"]
-    vp[K.VP_BFRONT] = v["brake_front_share"]
-    vp[K.VP_CDA] = v["drag_area"]
-    vp[K.VP_RHO] = v["air_density"]
-    vp[K.VP_FR] = v["rolling_resistance"]
-    vp[K.VP_G] = v["gravity"]
-    vp[K.VP_TAULOW] = v["low_speed_damping_time"]
-    vp[K.VP_VLOW] = v["low_speed_damping_fade"]
-    vp[K.VP_HRA] = v.roll_axis_height
+    vp = np.zeros(vk.N_VP)
+    vp[vk.VP_M] = v["mass"]
+    vp[vk.VP_MS] = v.sprung_mass
+    vp[vk.VP_IXX] = v["roll_inertia"]
+    vp[vk.VP_IYY] = v["pitch_inertia"]
+    vp[vk.VP_IZZ] = v["yaw_inertia"]
+    vp[vk.VP_A] = v["cg_to_front_axle"]
+    vp[vk.VP_B] = v.cg_to_rear_axle
+    vp[vk.VP_HS] = v.sprung_cg_height
+    vp[vk.VP_TF] = v["track_front"]
+    vp[vk.VP_TR] = v["track_rear"]
+    vp[vk.VP_HRCF] = v["roll_centre_height_front"]
+    vp[vk.VP_HRCR] = v["roll_centre_height_rear"]
+    vp[vk.VP_KF] = v["wheel_rate_front"]
+    vp[vk.VP_KR] = v["wheel_rate_rear"]
+    vp[vk.VP_KBF] = v.bar_rate("front")
+    vp[vk.VP_KBR] = v.bar_rate("rear")
+    vp[vk.VP_CF] = v["damping_front"]
+    vp[vk.VP_CR] = v["damping_rear"]
+    vp[vk.VP_KT] = v["tyre_vertical_stiffness"]
+    vp[vk.VP_CT] = v["tyre_vertical_damping"]
+    vp[vk.VP_MUF] = v["unsprung_mass_front"]
+    vp[vk.VP_MUR] = v["unsprung_mass_rear"]
+    vp[vk.VP_RL] = v["loaded_radius"]
+    vp[vk.VP_RE] = v["rolling_radius"]
+    vp[vk.VP_IWF] = v["spin_inertia_front"]
+    vp[vk.VP_IWR] = v["spin_inertia_rear"]
+    vp[vk.VP_CAMF] = v["camber_front"]
+    vp[vk.VP_CAMR] = v["camber_rear"]
+    vp[vk.VP_CGF] = v["camber_gain_front"]
+    vp[vk.VP_CGR] = v["camber_gain_rear"]
+    vp[vk.VP_TOEF] = v["toe_front"]
+    vp[vk.VP_TOER] = v["toe_rear"]
+    vp[vk.VP_TGF] = v["toe_gain_front"]
+    vp[vk.VP_TGR] = v["toe_gain_rear"]
+    vp[vk.VP_TMAX] = v["max_axle_torque"]
+    vp[vk.VP_PMAX] = v["max_power"] * v["driveline_efficiency"]
+    vp[vk.VP_DRIVEF] = v["front_drive_share"]
+    vp[vk.VP_TBMAX] = v["max_brake_torque"]
+    vp[vk.VP_BFRONT] = v["brake_front_share"]
+    vp[vk.VP_CDA] = v["drag_area"]
+    vp[vk.VP_RHO] = v["air_density"]
+    vp[vk.VP_FR] = v["rolling_resistance"]
+    vp[vk.VP_G] = v["gravity"]
+    vp[vk.VP_TAULOW] = v["low_speed_damping_time"]
+    vp[vk.VP_VLOW] = v["low_speed_damping_fade"]
+    vp[vk.VP_HRA] = v.roll_axis_height
     loads = v.static_loads()
     m_u = np.array([v["unsprung_mass_front"]] * 2 + [v["unsprung_mass_rear"]] * 2)
-    vp[K.VP_FZ0:K.VP_FZ0 + 4] = loads
-    vp[K.VP_F0:K.VP_F0 + 4] = loads - m_u * v["gravity"]
+    vp[vk.VP_FZ0:vk.VP_FZ0 + 4] = loads
+    vp[vk.VP_F0:vk.VP_F0 + 4] = loads - m_u * v["gravity"]
     return vp

@@ -61,6 +61,8 @@ class SampledPath:
         Track name.
     nominal_lap_time : float
         Time [s] the track's own target takes.
+    transition_length : float
+        Length [m] of the curvature transitions centred on section boundaries (0 if none).
     """
 
     s: np.ndarray
@@ -77,6 +79,7 @@ class SampledPath:
     track_a: np.ndarray
     name: str = ""
     nominal_lap_time: float = float("nan")
+    transition_length: float = 0.0
 
     @property
     def length(self) -> float:
@@ -111,4 +114,5 @@ def sample(track: TrackLike, ds: float = 0.5) -> SampledPath:
     arrays = [np.ascontiguousarray(a, dtype=float) for a in (p.x, p.y, p.heading, p.curvature)]
     return SampledPath(s, *arrays, np.ascontiguousarray(p.section, dtype=np.int64),
                        tuple(p.labels), list(track.section_bounds()), v2.copy(), acc.copy(),
-                       v2, acc, getattr(track, "name", ""), float(track.nominal_lap_time()))
+                       v2, acc, getattr(track, "name", ""), float(track.nominal_lap_time()),
+                       float(getattr(track, "transition_length", 0.0)))

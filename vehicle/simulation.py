@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from vehicle import kernels as K
-from vehicle.capability import Limits
+from vehicle import kernels as vk
+from vehicle.capability import Limits, steady_steer
 from vehicle.driver import DriverParameters, SimulationSettings
 from vehicle.feasibility import Finding, check, drivable_target
 from vehicle.parameters import VehicleParameters, pack
@@ -21,7 +21,7 @@ from vehicle.tyre import TableTyre
 WHEELS = ("LF", "RF", "LR", "RR")
 
 
-class RunFailure(FloatingPointError):
+class RunError(FloatingPointError):
     """The run stopped: numerical blow-up, the driver left the path, or it never finished.
 
     A :class:`FloatingPointError`, so the command line ends with exit code 3. Carries the time
@@ -70,14 +70,14 @@ class DriveRun:
 
     def wheel(self, channel: int) -> np.ndarray:
         """``(n_time, 4)`` of a per-wheel channel (``kernels.W_*`` in ``WHEEL_CHANNELS``)."""
-        c = K.WHEEL_CHANNELS.index(channel)
-        cols = [K.N_CHASSIS + i * K.N_WHEEL_CH + c for i in range(4)]
+        c = vk.WHEEL_CHANNELS.index(channel)
+        cols = [vk.N_CHASSIS + i * vk.N_WHEEL_CH + c for i in range(4)]
         return self.record[:, cols]
 
     @property
     def wheel_speed(self) -> np.ndarray:
         """``(n_time, 4)`` spin rates [rad/s]."""
-        return self.record[:, K.C_OMEGA:K.C_OMEGA + 4]
+        return self.record[:, vk.C_OMEGA:vk.C_OMEGA + 4]
 
 
 def prepare(path: SampledPath, vehicle: VehicleParameters, tyre: TableTyre,
@@ -89,63 +89,74 @@ def prepare(path: SampledPath, vehicle: VehicleParameters, tyre: TableTyre,
     return path.with_target(v2, acc), findings, limits
 
 
+def handling_curve(vehicle: VehicleParameters, tyre: TableTyre,
+                   ay_max: float = 12.0, n: int = 49) -> tuple[np.ndarray, np.ndarray]:
+    """The car's steady understeer steer ``U(ay)`` [rad] on ``ay`` in [0, ay_max] [m/s2]."""
+    ay = np.linspace(0.0, ay_max, n)
+    return ay, np.ascontiguousarray(steady_steer(vehicle, tyre, ay))
+
+
 def initial_state(path: SampledPath, vehicle: VehicleParameters) -> np.ndarray:
     """Static equilibrium at the start of the path, at the target speed, free rolling."""
-    state = np.zeros(K.N_STATE)
-    state[K.S_X] = path.x[0]
-    state[K.S_Y] = path.y[0]
-    state[K.S_PSI] = path.heading[0]
+    state = np.zeros(vk.N_STATE)
+    state[vk.S_X] = path.x[0]
+    state[vk.S_Y] = path.y[0]
+    state[vk.S_PSI] = path.heading[0]
     speed = float(np.sqrt(max(path.target_v2[0], 0.0)))
-    state[K.S_U] = speed
-    state[K.S_OM:K.S_OM + 4] = speed / vehicle["rolling_radius"]
+    state[vk.S_U] = speed
+    state[vk.S_OM:vk.S_OM + 4] = speed / vehicle["rolling_radius"]
     return state
 
 
 def run(path: SampledPath, vehicle: VehicleParameters, tyre: TableTyre,
         driver: DriverParameters, settings: SimulationSettings, *,
-        findings: list[Finding] | None = None) -> DriveRun:
+        findings: list[Finding] | None = None,
+        handling: tuple[np.ndarray, np.ndarray] | None = None) -> DriveRun:
     """Drive ``path`` (with its drivable target already attached, see :func:`prepare`).
 
     Raises
     ------
-    RunFailure
+    RunError
         On a non-finite state, the driver leaving the path by more than its
         ``path_error_limit``, or the car not stopping at the end in time.
     """
     import time as _time
 
+    if handling is None:
+        handling = handling_curve(vehicle, tyre)
     state = initial_state(path, vehicle)
     dt = settings["time_step"]
     every = settings.every
     planned = _planned_time(path)
     t_max = settings["time_margin"] * planned + settings["hold_time"] + 5.0
     rows = int(t_max / (dt * every)) + 2
-    record = np.zeros((rows, K.N_RECORD))
+    record = np.zeros((rows, vk.N_RECORD))
     start = _time.perf_counter()
-    status, n, t, s, offset, t_stop = K.simulate(
+    status, n, t, s, offset, t_stop = vk.simulate(
         state, pack(vehicle), driver.pack(), tyre.slip_ratio, tyre.slip_angle, tyre.fz,
         tyre.camber, tyre.values, tyre.fz, tyre.sigma_lateral, tyre.sigma_longitudinal, path.s,
-        path.x, path.y, path.heading, path.target_v2, path.target_a, path.section, dt, t_max,
+        path.x, path.y, path.heading, path.curvature, path.target_v2, path.target_a, path.section,
+        handling[0], handling[1], dt, t_max,
         settings["hold_time"], every, record)
     wall = _time.perf_counter() - start
     label = path.label_at(s)
-    if status == K.NOT_FINITE:
+    if status == vk.NOT_FINITE:
         wheel = _blamed_wheel(state, record[max(n - 1, 0)])
-        raise RunFailure(
+        raise RunError(
             f"the run blew up at t = {t:.3f} s in section {label} (s = {s:.1f} m)"
             + (f", wheel {wheel}" if wheel else "")
             + ": non-finite or runaway state; reduce simulation.time_step, or check the tyre "
             "table and the vehicle's suspension and tyre stiffnesses", time=t, section=label,
             wheel=wheel)
-    if status == K.LEFT_PATH:
-        raise RunFailure(
+    if status == vk.LEFT_PATH:
+        raise RunError(
             f"the driver left the path at t = {t:.3f} s in section {label} (s = {s:.1f} m): "
             f"{abs(offset):.2f} m {'left' if offset > 0 else 'right'} of it, more than "
             f"driver.path_error_limit = {driver['path_error_limit']} m; lower the speed there, "
-            "or retune driver.preview_time and driver.understeer_gradient", time=t,
+            "or retune driver.preview_time and driver.handling_knowledge", time=t,
             section=label)
-    if status == K.TIMEOUT:
-        raise RunFailure(
+    if status == vk.TIMEOUT:
+        raise RunError(
             f"the car did not stop at the end of the track within {t:.1f} s (it reached "
             f"s = {s:.1f} m of {path.length:.1f} m, section {label}); raise "
             "simulation.time_margin or check the speed target", time=t, section=label)
@@ -166,7 +177,7 @@ def _planned_time(path: SampledPath) -> float:
 
 def _blamed_wheel(state: np.ndarray, row: np.ndarray) -> str | None:
     for i, name in enumerate(WHEELS):
-        values = [state[K.S_ZW + i], state[K.S_OM + i], state[K.S_XIX + i], state[K.S_XIY + i]]
+        values = [state[vk.S_ZW + i], state[vk.S_OM + i], state[vk.S_XIX + i], state[vk.S_XIY + i]]
         if not np.all(np.isfinite(values)):
             return name
     return None

@@ -157,6 +157,38 @@ class TableTyre:
         grid = grid[grid * sign >= 0.0]
         return max(abs(self.forces(k, 0.0, fz, 0.0)[0]) for k in grid)
 
+    def problems(self, tolerance: float = 0.02) -> list[str]:
+        """Tabulated curves that are not physical tyre curves (warnings, not errors).
+
+        At zero camber, ``|Fy|`` over positive slip angle (zero slip ratio) and ``|Fx|`` over
+        driving slip (zero slip angle) must rise to their peak; a fall of more than
+        ``tolerance`` of the peak before it is reported with the load and the grid points.
+        """
+        c = int(np.argmin(np.abs(self.camber)))
+        k0 = int(np.argmin(np.abs(self.slip_ratio)))
+        a0 = int(np.argmin(np.abs(self.slip_angle)))
+        found = []
+        for f, fz in enumerate(self.fz):
+            for name, grid, curve, unit in (
+                    ("Fy", self.slip_angle, -self.values[k0, :, f, c, 1], "deg"),
+                    ("Fx", self.slip_ratio, self.values[:, a0, f, c, 0], "")):
+                pos = grid > 0.0
+                x, y = grid[pos], curve[pos]
+                if y.size < 2:
+                    continue
+                peak = int(np.argmax(y))
+                for i in range(1, peak + 1):
+                    if y[i] < y[i - 1] - tolerance * y[peak]:
+                        scale = np.degrees if unit == "deg" else (lambda v: v)
+                        found.append(
+                            f"tyre table {self.source or ''}: |{name}| at fz = {fz:g} N falls "
+                            f"from {y[i - 1]:.0f} N at {scale(x[i - 1]):.3g} {unit} to "
+                            f"{y[i]:.0f} N at {scale(x[i]):.3g} {unit} before its peak "
+                            f"({y[peak]:.0f} N at {scale(x[peak]):.3g} {unit}): not a physical "
+                            "tyre curve; check the characterisation at that load")
+                        break
+        return found
+
     @staticmethod
     def _fine(grid: np.ndarray) -> np.ndarray:
         return np.linspace(grid[0], grid[-1], 4 * grid.size - 3)

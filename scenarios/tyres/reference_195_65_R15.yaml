@@ -15,12 +15,12 @@ structure:
   K_sc: 5.0e4        # N m/rad; ring roll: lateral compliance R^2/K_sc about 40 % of the total
   K_st: 1.0e5        # N m/rad; ring torsion: longitudinal compliance R^2/K_st ~ 1e-6 m/N
   K_sz: 7.6e5        # N/m; sidewall vertical, in series with K_rz gives 2.15e5 N/m
-  K_sw: 6.0e3        # N m/rad; hub-belt yaw, in series with K_rt gives ~4.3 kN m/rad
+  K_sw: 1.2e4        # N m/rad; hub-belt yaw, in series with K_rt gives ~8.6 kN m/rad: smooth, concave Fy(alpha) up to 7.5 kN
   # residual (local belt) elements: about an order of magnitude above the sidewall ones (002 sec. 6.2)
   K_rz: 3.0e5        # N/m; footprint secant stiffness at 4.5 kN: 15 mm crown approach, 118-140 mm patch, mean pressure 1.06 x inflation
   K_rx: 3.0e6        # N/m
   K_rc: 2.0e4        # N m/rad; comparable to the foundation's own roll stiffness: half the tilt reaches the footprint
-  K_rt: 1.5e4        # N m/rad
+  K_rt: 3.0e4        # N m/rad
   # damping: about 5 % of critical for the ring modes on the sidewall, 10 % for the plate on the residual elements
   R_sy: 250.0        # N s/m; ~10 % of critical: the lateral ring mode is the one slip transients excite
   R_sx: 290.0        # N s/m
@@ -43,7 +43,7 @@ structure:
 
 compound:
   rho: 1150.0        # kg/m^3; carbon-black filled SBR/BR tread compound
-  E_prime: 4.0e6     # Pa; tread storage modulus at 70 C and 100 Hz (seed 002's linearisation point)
+  E_prime: 2.8e6     # Pa; effective tread storage modulus at 70 C and 100 Hz (seed 002): compound 3-5 MPa, softened by sipes and block edges
   tan_delta: 0.20    # loss factor of a passenger tread at 70 C
   linearisation_frequency: 100.0  # Hz; seed 002 section 2.2
 

@@ -31,7 +31,7 @@ geometry:
 suspension:
   wheel_rate_front: 32000.0     # N/m, derived: loaded ride frequency 1.25 Hz on 448 kg of sprung corner mass with the 200 kN/m tyre in series
   wheel_rate_rear: 42000.0      # N/m, derived: loaded ride frequency 1.45 Hz on 418 kg (rear stiffer than front, as usual for flat ride)
-  roll_stiffness_front: 60000.0 # N m/rad, estimate: springs give 36.5 kN m/rad, the front anti-roll bar the rest; total roll gradient 4.5 deg/g loaded
+  roll_stiffness_front: 60000.0 # N m/rad, estimate: springs give 36.5 kN m/rad, the front anti-roll bar the rest; roll gradient 4.5 deg/g on the suspension, 6.0 deg/g body to road with the tyres
   roll_stiffness_rear: 50000.0  # N m/rad, estimate: springs give 49.2 kN m/rad plus a light rear bar; 55 % of the roll stiffness at the front
   damping_front: 2300.0         # N s/m, derived: 0.3 of critical damping of the front corner
   damping_rear: 2500.0          # N s/m, derived: 0.3 of critical damping of the rear corner

@@ -61,7 +61,7 @@ def test_positive_slip_angle_gives_negative_lateral_force_iso(side_slip_sweep):
 def test_lateral_relaxation_length_in_envelope(model):
     base = RigCondition(SPEED, 0.0, 0.0, 0.0, FZ)
     stepped = RigCondition(SPEED, math.radians(1.0), 0.0, 0.0, FZ)
-    length, run, final = step_response(model, base, stepped, duration=0.12)
+    length, run, final = step_response(model, base, stepped, duration=0.25)
     assert 0.3 <= length <= 0.6
     # the response settles on the steady value the steady solver finds
-    assert run.totals[-200:, 1].mean() == pytest.approx(final, rel=0.01)
+    assert run.wheel_forces()[1][-200:].mean() == pytest.approx(final, rel=0.005)

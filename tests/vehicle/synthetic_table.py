@@ -65,11 +65,23 @@ def relaxation_lengths(fz):
     return 0.26 + 0.14 * fz / FZ0, 0.16 + 0.09 * fz / FZ0
 
 
-def make_table(n_kappa: int = 41, n_alpha: int = 49, fz=(1500.0, 3000.0, 4500.0, 6000.0,
-               7500.0), n_gamma: int = 5) -> xr.Dataset:
-    """The tyre table in the layout of ``tyre_table.nc`` (dims slip_ratio, slip_angle, fz, camber)."""
-    kappa = np.linspace(-0.3, 0.3, n_kappa)
-    alpha = np.linspace(-np.radians(12.0), np.radians(12.0), n_alpha)
+ALPHA_DEG = (0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0,
+             11.0, 12.0)
+KAPPA = (0.0, 0.005, 0.01, 0.02, 0.03, 0.04, 0.06, 0.08, 0.1, 0.125, 0.15, 0.2, 0.25, 0.3)
+
+
+def _mirror(half) -> np.ndarray:
+    half = np.asarray(half, dtype=float)
+    return np.concatenate([-half[:0:-1], half])
+
+
+def make_table(fz=(1500.0, 3000.0, 4500.0, 6000.0, 7500.0), n_gamma: int = 5) -> xr.Dataset:
+    """The tyre table in the layout of ``tyre_table.nc`` (dims slip_ratio, slip_angle, fz, camber).
+
+    Slip grids are finer near zero slip (non-uniform, as a rig would sample them).
+    """
+    kappa = _mirror(KAPPA)
+    alpha = np.radians(_mirror(ALPHA_DEG))
     fz = np.asarray(fz, dtype=float)
     gamma = np.linspace(-np.radians(4.0), np.radians(4.0), n_gamma)
     k, a, z, g = np.meshgrid(kappa, alpha, fz, gamma, indexing="ij")

@@ -1,0 +1,140 @@
+"""``parrt drive SCENARIO.yaml -o DIR``: the car and its driver over a track, hub histories out.
+
+Writes ``DIR/vehicle_run.nc`` (:mod:`vehicle.datasets`) and the plots of :mod:`vehicle.plots`.
+Before the run the track is checked against the car; a section the car cannot follow is
+reported by name with what it would need (with ``--strict`` that is an input error, exit 2;
+otherwise the driver follows what the car can do there).
+
+Scenario keys (paths relative to the scenario file)::
+
+    name, description       text (optional)
+    vehicle                 vehicle file (scenarios/vehicles/*.yaml)
+    track                   track file (scenarios/tracks/*.yaml)
+    tyre | tyre_table       a tyre parameter file (characterised on the test rig, cached) or a
+                            ready tyre_table.nc; exactly one of the two
+    driver                  every parameter of vehicle.driver.DRIVER_PARAMETERS
+    simulation              every parameter of vehicle.driver.SIMULATION_PARAMETERS
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from parrt.inputs import InputError, check_keys, key_line, load_yaml, mapping_line
+from scenarios.cli import app
+
+SCENARIO_KEYS = ("name", "description", "vehicle", "track", "tyre", "tyre_table", "driver",
+                 "simulation")
+
+
+def _path(data: Any, key: str, file: Path) -> Path:
+    value = data[key]
+    if not isinstance(value, str) or not value.strip():
+        raise InputError(f"got {value!r}", file=file, key=key, line=key_line(data, key),
+                         expected="a file name")
+    path = Path(value)
+    path = path if path.is_absolute() else file.parent / path
+    if not path.is_file():
+        raise InputError(f"file not found: {path}", file=file, key=key, line=key_line(data, key),
+                         expected="an existing file (relative to the scenario)")
+    return path
+
+
+def scenario_text(data: Any) -> str:
+    """The scenario as YAML text (for the output attributes and the hash)."""
+    from ruamel.yaml import YAML
+
+    stream = io.StringIO()
+    YAML(typ="rt").dump(data, stream)
+    return stream.getvalue()
+
+
+def load_drive_scenario(file: str | Path, *, workers: int = 1) -> dict[str, Any]:
+    """Read and validate a drive scenario; returns its validated pieces.
+
+    Raises
+    ------
+    InputError
+        Naming the file, key and line of what cannot be used.
+    """
+    from tracks import load_track
+    from vehicle.driver import DriverParameters, SimulationSettings
+    from vehicle.parameters import load_vehicle
+    from vehicle.tyre import TableTyre
+
+    file = Path(file)
+    data = load_yaml(file)
+    check_keys(data, SCENARIO_KEYS, file=file, section="",
+               required=("vehicle", "track", "driver", "simulation"))
+    given = [k for k in ("tyre", "tyre_table") if k in data]
+    if len(given) != 1:
+        raise InputError("give the tyre as exactly one of 'tyre' and 'tyre_table'", file=file,
+                         key="tyre", line=mapping_line(data),
+                         expected="tyre: TYRE.yaml or tyre_table: tyre_table.nc")
+    vehicle = load_vehicle(_path(data, "vehicle", file))
+    track = load_track(_path(data, "track", file))
+    driver = DriverParameters.from_dict(data["driver"], file=file)
+    settings = SimulationSettings.from_dict(data["simulation"], file=file)
+    if given[0] == "tyre_table":
+        tyre = TableTyre.load(_path(data, "tyre_table", file))
+    else:
+        from parrt.parameters import load_tyre
+        from parrt.testrig import cached_table
+
+        tyre_file = _path(data, "tyre", file)
+        table, _ = cached_table(load_tyre(tyre_file), workers=workers)
+        tyre = TableTyre.from_dataset(table, source=f"{tyre_file} (test rig, cached)")
+    text = scenario_text(data)
+    return {"vehicle": vehicle, "track": track, "driver": driver, "settings": settings,
+            "tyre": tyre, "text": text,
+            "hash": hashlib.sha256(text.encode()).hexdigest()[:16],
+            "name": str(data.get("name", file.stem))}
+
+
+@app.command("drive")
+def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
+          out: Path = typer.Option(..., "-o", "--out", help="output directory"),
+          strict: bool = typer.Option(False, "--strict",
+                                      help="a section the car cannot follow is an error"),
+          plots: bool = typer.Option(True, "--plots/--no-plots", help="draw the plots"),
+          workers: int = typer.Option(1, "--workers", help="processes for the tyre table"),
+          ) -> None:
+    """Drive the car over the track: check the track, run, write vehicle_run.nc and plots."""
+    from parrt import __version__
+    from vehicle.datasets import to_dataset, write_dataset
+    from vehicle.path import sample
+    from vehicle.simulation import prepare, run
+
+    pieces = load_drive_scenario(scenario, workers=workers)
+    for problem in pieces["tyre"].problems():
+        typer.echo(f"warning: {problem}", err=True)
+    path = sample(pieces["track"], 0.5)
+    path, findings, _ = prepare(path, pieces["vehicle"], pieces["tyre"],
+                                pieces["driver"]["planning_margin"])
+    for finding in findings:
+        typer.echo(f"warning: {finding.message()}", err=True)
+    if findings and strict:
+        raise InputError(findings[0].message(), file=scenario, key="track",
+                         expected="sections the car can follow (or drop --strict)")
+    result = run(path, pieces["vehicle"], pieces["tyre"], pieces["driver"],
+                 pieces["settings"], findings=findings)
+    ds = to_dataset(result, scenario=pieces["text"], scenario_hash=pieces["hash"],
+                    version=__version__)
+    target = write_dataset(ds, Path(out) / "vehicle_run.nc")
+    typer.echo(f"wrote {target}")
+    if plots:
+        from vehicle.plots import draw_all
+
+        for figure in draw_all(ds, Path(out)):
+            typer.echo(f"wrote {figure}")
+    summary = {"lap_time_s": round(result.lap_time, 2),
+               "nominal_lap_time_s": round(path.nominal_lap_time, 2),
+               "real_time_factor": round(float(result.record[-1, 0]) / result.wall_time, 1),
+               "sections_not_drivable": [f.section for f in findings]}
+    typer.echo(json.dumps(summary))

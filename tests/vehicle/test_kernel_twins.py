@@ -1,0 +1,137 @@
+"""The numba kernels of :mod:`vehicle.kernels` against their numpy twins (tests/reference)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tests.reference import vehicle_numpy as twin
+from vehicle import kernels as vk
+from vehicle.parameters import pack
+from vehicle.path import sample
+
+
+def _table(tyre):
+    return (tyre.slip_ratio, tyre.slip_angle, tyre.fz, tyre.camber, tyre.values, tyre.fz,
+            tyre.sigma_lateral, tyre.sigma_longitudinal)
+
+
+def test_lookup_twin(tyre):
+    rng = np.random.default_rng(1)
+    n = 500
+    # inside, on and beyond every edge, and unloaded
+    kappa = rng.uniform(-0.4, 0.4, n)
+    alpha = rng.uniform(-0.25, 0.25, n)
+    fz = rng.uniform(-500.0, 9500.0, n)
+    gamma = rng.uniform(-0.1, 0.1, n)
+    assert np.any(fz < 0) and np.any(fz > 7500) and np.any(np.abs(kappa) > 0.3)
+    expected = twin.lookup(tyre.slip_ratio, tyre.slip_angle, tyre.fz, tyre.camber, tyre.values,
+                           kappa, alpha, fz, gamma)
+    got = np.array([vk.table_lookup(tyre.slip_ratio, tyre.slip_angle, tyre.fz, tyre.camber,
+                                   tyre.values, *p) for p in zip(kappa, alpha, fz, gamma,
+                                                                 strict=True)])
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-9)
+
+
+def _random_state(rng, speed):
+    state = np.zeros(vk.N_STATE)
+    state[vk.S_U] = speed
+    state[vk.S_V] = rng.normal(0.0, 0.3)
+    state[vk.S_R] = rng.normal(0.0, 0.2)
+    state[vk.S_Z], state[vk.S_PHI], state[vk.S_TH] = rng.normal(0.0, [0.01, 0.02, 0.01])
+    state[vk.S_W], state[vk.S_P], state[vk.S_Q] = rng.normal(0.0, [0.05, 0.1, 0.05])
+    state[vk.S_ZW:vk.S_ZW + 4] = rng.normal(0.0, 0.01, 4)
+    state[vk.S_ZWD:vk.S_ZWD + 4] = rng.normal(0.0, 0.1, 4)
+    state[vk.S_OM:vk.S_OM + 4] = speed / 0.309 * (1.0 + rng.normal(0.0, 0.03, 4))
+    state[vk.S_XIX:vk.S_XIX + 4] = rng.normal(0.0, 0.005, 4)
+    state[vk.S_XIY:vk.S_XIY + 4] = rng.normal(0.0, 0.01, 4)
+    state[vk.S_DELTA] = rng.normal(0.0, 0.05)
+    return state
+
+
+@pytest.mark.parametrize("speed", [0.0, 1.2, 25.0])
+def test_vehicle_step_twin(vehicle, tyre, speed):
+    """Forces, accelerations and one step from random states, at rest, slow (low-speed
+    damping on) and fast; with drive and with brakes (a wheel at rest must stay there)."""
+    rng = np.random.default_rng(int(speed * 10) + 3)
+    vp = pack(vehicle)
+    for t_axle, t_brake in ((800.0, 0.0), (0.0, 6000.0)):
+        state = _random_state(rng, speed)
+        if speed == 0.0:
+            state[vk.S_OM:vk.S_OM + 4] = [0.0, 0.01, 0.0, -0.01]
+        wq = np.zeros((4, vk.N_WQ))
+        acc = np.zeros(vk.N_ACC)
+        vk.vehicle_forces(state, t_axle, t_brake, vp, *_table(tyre), wq, acc)
+        wq_t, acc_t = twin.vehicle_forces(state, t_axle, t_brake, vp, _table(tyre))
+        np.testing.assert_allclose(wq, wq_t, rtol=1e-10, atol=1e-8)
+        np.testing.assert_allclose(acc, acc_t, rtol=1e-10, atol=1e-8)
+        new_t = twin.advance(state, wq_t, acc_t, vp, 1e-3)
+        vk.advance(state, wq, acc, vp, 1e-3)
+        np.testing.assert_allclose(state, new_t, rtol=1e-10, atol=1e-12)
+        if t_brake > 0.0 and speed == 0.0:
+            # a wheel at rest whose brake holds more than the tyre's torque stays at rest
+            held = np.abs(wq[:, vk.W_FX] * vp[vk.VP_RL]) < wq[:, vk.W_TBRAKE]
+            held &= np.array([True, False, True, False])  # started at rest
+            assert held.any()
+            assert np.all(state[vk.S_OM:vk.S_OM + 4][held] == 0.0)
+
+
+def test_driver_twin(vehicle, tyre, handling, driver):
+    from tests.vehicle.conftest import straight_curve
+
+    path = sample(straight_curve(120.0, 20.0, 200.0), 0.5)
+    vp = pack(vehicle)
+    dp = driver.pack()
+    rng = np.random.default_rng(7)
+    arrays = (path.s, path.x, path.y, path.heading, path.curvature, path.target_v2,
+              path.target_a)
+    for s in (10.0, 75.0, 150.0, 255.0):
+        state = np.zeros(vk.N_STATE)
+        x0, y0 = np.interp(s, path.s, path.x), np.interp(s, path.s, path.y)
+        state[vk.S_X] = x0 + rng.normal(0.0, 0.3)
+        state[vk.S_Y] = y0 + rng.normal(0.0, 0.3)
+        state[vk.S_PSI] = np.interp(s, path.s, path.heading) + rng.normal(0.0, 0.02)
+        state[vk.S_U], state[vk.S_V] = 19.0, 0.2
+        state[vk.S_IV], state[vk.S_IY] = 0.4, 0.1
+        got = vk.driver(state, *arrays, handling[0], handling[1], dp, vp, 0)
+        steer, force, s_t, vt, at = twin.driver(state, arrays, handling[0], handling[1], dp, vp)
+        assert got[0] == pytest.approx(steer, rel=1e-6, abs=1e-8)
+        assert got[1] == pytest.approx(force, rel=1e-9)
+        assert got[3] == pytest.approx(s_t, abs=1e-9)
+        assert (got[6], got[7]) == pytest.approx((vt, at), rel=1e-9)
+
+
+def test_simulation_loop_twin(vehicle, tyre, handling, driver):
+    """200 closed-loop steps of the kernel loop against the twin's step and driver."""
+    from tests.vehicle.conftest import straight_curve
+
+    path = sample(straight_curve(150.0, 15.0, 100.0), 0.5)
+    vp, dp, dt = pack(vehicle), driver.pack(), 1e-3
+    arrays = (path.s, path.x, path.y, path.heading, path.curvature, path.target_v2,
+              path.target_a)
+    state = np.zeros(vk.N_STATE)
+    state[vk.S_U] = 15.0
+    state[vk.S_OM:vk.S_OM + 4] = 15.0 / vehicle["rolling_radius"]
+    state[vk.S_X] = 55.0
+    state[vk.S_Y] = 0.3
+    twin_state = state.copy()
+    record = np.zeros((201, vk.N_RECORD))
+    vk.simulate(state, vp, dp, *_table(tyre), *arrays, path.section, handling[0], handling[1],
+               dt, 199 * dt, 1.0, 1, record)  # steps 0..199: 200 advances
+    for _ in range(200):
+        steer, force, s, vt, _ = twin.driver(twin_state, arrays, handling[0], handling[1], dp,
+                                             vp)
+        t_axle, t_brake, saturated = vk.actuators(twin_state[vk.S_FCMD], twin_state[vk.S_U],
+                                                 0.5 * (twin_state[vk.S_OM]
+                                                        + twin_state[vk.S_OM + 1]), vp)
+        wq, acc = twin.vehicle_forces(twin_state, t_axle, t_brake, vp, _table(tyre))
+        _, _, offset = twin.project(path.s, path.x, path.y, twin_state[vk.S_X],
+                                    twin_state[vk.S_Y])
+        twin_state = twin.advance(twin_state, wq, acc, vp, dt)
+        twin_state[vk.S_DELTA] += dt / dp[vk.DP_STEER_LAG] * (steer - twin_state[vk.S_DELTA])
+        twin_state[vk.S_FCMD] += dt / dp[vk.DP_LONG_LAG] * (force - twin_state[vk.S_FCMD])
+        if not saturated:
+            twin_state[vk.S_IV] += dt * (vt - twin_state[vk.S_U])
+        twin_state[vk.S_IY] += dt * offset
+    assert abs(state[vk.S_DELTA]) > 1e-4  # the driver was steering back onto the path
+    np.testing.assert_allclose(state, twin_state, rtol=1e-7, atol=1e-9)

@@ -1,0 +1,99 @@
+"""Physics of the car: statics, load transfer, understeer, driveline (acceptance item 2)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tests.vehicle.conftest import drive, in_section, straight_curve
+from tracks import Section, Track
+from vehicle import capability as cap
+from vehicle import kernels as vk
+
+
+def test_static_wheel_loads_sum_to_weight(vehicle):
+    loads = vehicle.static_loads()
+    assert loads.sum() == pytest.approx(vehicle["mass"] * vehicle["gravity"], rel=1e-3)
+    # centre of gravity slightly ahead of mid-wheelbase: front axle carries a bit more
+    assert 0.5 < (loads[0] + loads[1]) / loads.sum() < 0.56
+
+
+def test_car_at_rest_stays_in_static_equilibrium(vehicle, tyre, driver, settings, handling):
+    """Standing with the brakes on: the tyre loads of the 14-DOF model sum to m g."""
+    track = Track("rest", (Section("go", "straight", 1.0, 0.0, 0.5),
+                           Section("stop", "straight", 1.0, 0.5, 0.0)))
+    run = drive(track, vehicle, tyre, driver, settings, handling)
+    fz = run.wheel(vk.W_FZ)[-100:]
+    np.testing.assert_allclose(fz.sum(axis=1), vehicle["mass"] * vehicle["gravity"], rtol=1e-3)
+    np.testing.assert_allclose(fz.mean(axis=0), vehicle.static_loads(), rtol=0.01)
+
+
+def test_steady_lateral_load_transfer_matches_quasi_static_formula(vehicle, tyre, driver,
+                                                                   settings, handling):
+    run = drive(straight_curve(100.0, 20.0, 400.0), vehicle, tyre, driver, settings, handling)
+    rec = run.record
+    steady = in_section(run, "curve") & (rec[:, vk.C_S] > 60.0 + 250.0) & (rec[:, vk.C_S] < 440.0)
+    ay = rec[steady, vk.C_AY].mean()
+    assert ay == pytest.approx(4.0, abs=0.2)
+    fz = run.wheel(vk.W_FZ)[steady].mean(axis=0)
+    front, rear = cap.lateral_load_transfer(vehicle, ay)
+    assert 0.5 * (fz[1] - fz[0]) == pytest.approx(float(front), rel=0.05)
+    assert 0.5 * (fz[3] - fz[2]) == pytest.approx(float(rear), rel=0.05)
+    assert fz.sum() == pytest.approx(vehicle["mass"] * vehicle["gravity"], rel=1e-3)
+    # roll to the outside of the turn, as the quasi-static roll gradient says
+    assert rec[steady, vk.C_ROLL].mean() == pytest.approx(cap.roll_gradient(vehicle) * ay,
+                                                         rel=0.05)
+
+
+def test_understeer_gradient_matches_linear_single_track(vehicle, tyre, driver, settings,
+                                                         handling):
+    """Constant radius 100 m, speed rising 5 -> 18 m/s over 2 km (ISO 4138 style).
+
+    In the linear range (ay < 2 m/s2 for this table) the slope of steer against ay is the
+    linear single-track gradient; up to 3 m/s2 the table's load sensitivity (the cornering
+    stiffness of the unloaded inner tyres falls faster than the outer ones' rises) adds
+    understeer, which the quasi-static handling curve from the same table reproduces.
+    """
+    run = drive(straight_curve(100.0, 5.0, 2000.0, final_speed=18.0), vehicle, tyre, driver,
+                settings, handling)
+    rec = run.record
+    curve = in_section(run, "curve") & (rec[:, vk.C_S] > 60.0 + 50.0) & (rec[:, vk.C_S] < 2040.0)
+    ay, steer = rec[curve, vk.C_AY], rec[curve, vk.C_STEER]
+    assert ay.max() > 3.0
+    linear_band = (ay > 0.3) & (ay < 2.0)
+    slope, intercept = np.polyfit(ay[linear_band], steer[linear_band], 1)
+    linear = cap.understeer_gradient(vehicle, tyre)
+    assert slope == pytest.approx(linear, rel=0.10)
+    assert intercept == pytest.approx(vehicle["wheelbase"] / 100.0, rel=0.02)  # Ackermann l/R
+    assert slope > 0.0  # the loaded car understeers
+    band = (ay > 0.3) & (ay < 3.0)
+    slope3 = np.polyfit(ay[band], steer[band], 1)[0]
+    grid = np.linspace(0.3, 3.0, 28)
+    curve_slope = np.polyfit(grid, cap.steady_steer(vehicle, tyre, grid), 1)[0]
+    assert slope3 == pytest.approx(curve_slope, rel=0.05)
+    assert np.abs(rec[curve, vk.C_EY]).max() < 0.3
+
+
+def test_front_wheels_carry_the_drive_torque(ideal_run):
+    torque = ideal_run.wheel(vk.W_TDRIVE)
+    assert np.all(torque[:, 2:] == 0.0)
+    assert torque[:, :2].max() > 300.0
+    np.testing.assert_array_equal(torque[:, 0], torque[:, 1])  # open differential
+    driving = torque[:, 0] > 200.0
+    assert driving.sum() > 1000
+    fx = ideal_run.wheel(vk.W_FX)[driving]
+    assert np.all(fx[:, :2].mean(axis=1) > 0.0)
+    assert np.all(fx[:, 2:] < 50.0)  # the rear only rolls (rolling resistance)
+
+
+def test_brakes_split_front_rear(ideal_run, vehicle):
+    brake = ideal_run.wheel(vk.W_TBRAKE)
+    braking = brake.sum(axis=1) > 100.0
+    share = brake[braking, :2].sum(axis=1) / brake[braking].sum(axis=1)
+    np.testing.assert_allclose(share, vehicle["brake_front_share"], rtol=1e-9)
+
+
+def test_handling_curve_slope_at_zero_is_the_linear_gradient(vehicle, tyre):
+    v0 = vehicle.replace(camber_front=0.0, camber_rear=0.0, toe_front=0.0, toe_rear=0.0)
+    u = cap.steady_steer(v0, tyre, np.array([0.2]))[0] / 0.2
+    assert u == pytest.approx(cap.understeer_gradient(v0, tyre), rel=0.03)
