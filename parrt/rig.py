@@ -201,13 +201,16 @@ def edge_band(model: TyreModel) -> float:
 
 def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_steps: int,
              dt: float, rigid: bool, ring_tilt: float,
-             kernel=kernels.advance_tyre) -> tuple[np.ndarray, np.ndarray]:
+             kernel=kernels.advance_tyre, footprint_fz: float | None = None,
+             spin: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     # the footprint follows the ring's tilt in steps of 1e-4 rad (0.006 deg), so that a
-    # steady run reuses it
-    footprint = model.footprint(condition.fz, round(condition.camber + ring_tilt, 4))
+    # steady run reuses it; a footprint solved at a nearby load is scaled to the actual one
+    footprint_fz = condition.fz if footprint_fz is None else footprint_fz
+    footprint = model.footprint(footprint_fz, round(condition.camber + ring_tilt, 4))
+    pressure_scale = condition.fz / footprint_fz
     grid = model.grid
     radius = model.rolling_radius(condition.fz)
-    spin = condition.spin(radius)
+    spin = condition.spin(radius) if spin is None else spin
     hub_vx, hub_vy = condition.hub_velocity
     totals = np.zeros((n_steps, N_TOTALS))
     states = np.zeros((n_steps, N_STRUCTURE))
@@ -215,7 +218,7 @@ def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_step
         n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
         state.wear_mass, grid.y_centres, footprint.pressure,
         model.factor_grid(footprint), footprint.x0,
-        footprint.dx, 1.0, footprint.lead, footprint.trail, footprint.length,
+        footprint.dx, pressure_scale, footprint.lead, footprint.trail, footprint.length,
         edge_band(model), grid.mass,
         grid.stiffness, grid.damping, grid.area * model.patch_compression(condition.fz),
         grid.width,

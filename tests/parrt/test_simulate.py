@@ -1,0 +1,95 @@
+"""Simulation mode: the tyre driven by a hub history."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from parrt.inputs import InputError
+from parrt.model import TyreModel
+from parrt.rig import RigCondition, steady_state
+from parrt.simulate import HubHistory, simulate_history
+
+ALPHA = math.radians(2.0)
+
+
+@pytest.fixture(scope="module")
+def model(reference_tyre) -> TyreModel:
+    return TyreModel(reference_tyre)
+
+
+@pytest.fixture(scope="module")
+def steady(model):
+    return steady_state(model, RigCondition(20.0, ALPHA, 0.02, 0.0, 4500.0))
+
+
+def constant_history(n=31, duration=0.3, **changes):
+    t = np.linspace(0.0, duration, n)
+    values = dict(speed=20.0 * math.cos(ALPHA), slip_angle=ALPHA, slip_ratio=0.0, camber=0.0,
+                  fz=4500.0)
+    values.update(changes)
+    arrays = {k: np.full(n, v) if np.isscalar(v) else v for k, v in values.items()}
+    return t, arrays
+
+
+def test_constant_history_settles_on_the_steady_state_and_tracks_fx(model, steady):
+    """The history asks zero slip ratio but the force of 2 % slip: tracking supplies the slip."""
+    t, arrays = constant_history()
+    history = HubHistory(t, **arrays, fx=np.full(t.size, steady.fx),
+                         fy=np.full(t.size, steady.fy))
+    run, _ = simulate_history(model, history)
+    late = slice(-40, None)
+    assert run["Fx"].values[late].mean() == pytest.approx(steady.fx, rel=0.005)
+    assert run["Fy"].values[late].mean() == pytest.approx(steady.fy, rel=0.005)
+    assert np.abs(run["Fy_difference"].values[late]).max() < 0.01 * abs(steady.fy)
+
+
+def test_wear_rates_integrate_to_the_wear_map(model):
+    t, arrays = constant_history(duration=0.1, slip_ratio=0.05)
+    run, state = simulate_history(model, HubHistory(t, **arrays))
+    chunk = (t[-1] - t[0]) / run["time"].size
+    assert float(run["wear_rate"].sum()) * chunk == pytest.approx(state.wear_mass.sum(),
+                                                                  rel=1e-9)
+    assert state.wear_mass.sum() > 0.0
+
+
+def test_a_wheel_off_the_ground_carries_nothing(model):
+    t, arrays = constant_history(duration=0.06)
+    arrays["fz"] = np.where(t > 0.03, 0.0, 4500.0)
+    run, state = simulate_history(model, HubHistory(t, **arrays))
+    assert np.all(run["Fz"].values[run["time"].values > 0.035] == 0.0)
+    assert np.all(np.isfinite(run["Fy"].values))
+
+
+def test_reads_a_wheel_of_a_vehicle_run(model):
+    t = np.linspace(0.0, 0.05, 51)
+    wheels = ["LF", "RF", "LR", "RR"]
+    shape = (t.size, 4)
+    run = xr.Dataset(
+        {"hub_speed": (("time", "wheel"), np.full(shape, 15.0)),
+         "slip_angle": (("time", "wheel"), np.full(shape, 0.01)),
+         "slip_ratio": (("time", "wheel"), np.zeros(shape)),
+         "camber": (("time", "wheel"), np.zeros(shape)),
+         "Fz": (("time", "wheel"), np.full(shape, 4000.0)),
+         "Fx": (("time", "wheel"), np.zeros(shape)),
+         "Fy": (("time", "wheel"), np.full(shape, -800.0))},
+        coords={"time": t, "wheel": wheels})
+    history = HubHistory.from_vehicle_run(run, "RF")
+    assert history.label == "RF"
+    result, _ = simulate_history(model, history)
+    assert result.attrs["wheel"] == "RF"
+    assert result["Fy"].values[-1] < 0.0
+    with pytest.raises(InputError, match="no wheel"):
+        HubHistory.from_vehicle_run(run, "XX")
+
+
+def test_bad_histories_are_refused():
+    t, arrays = constant_history()
+    with pytest.raises(InputError, match="time must increase"):
+        HubHistory(t[::-1], **arrays)
+    arrays["speed"] = -arrays["speed"]
+    with pytest.raises(InputError, match="negative speed"):
+        HubHistory(t, **arrays)
