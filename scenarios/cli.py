@@ -22,7 +22,8 @@ def _commands() -> None:
     """parrt: rigid-ring brush tyre model for tyre wear prediction."""
 
 # modules that add commands to ``app`` when imported
-COMMAND_MODULES = ("scenarios.testrig_command", "scenarios.drive_command")
+COMMAND_MODULES = ("scenarios.testrig_command", "scenarios.drive_command",
+                   "scenarios.run_command")
 
 
 def _load_commands() -> None:

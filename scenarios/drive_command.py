@@ -81,8 +81,14 @@ def load_drive_scenario(file: str | Path, *, workers: int = 1) -> dict[str, Any]
     track = load_track(_path(data, "track", file))
     driver = DriverParameters.from_dict(data["driver"], file=file)
     settings = SimulationSettings.from_dict(data["simulation"], file=file)
+    tyre_parameters = None
     if given[0] == "tyre_table":
-        tyre = TableTyre.load(_path(data, "tyre_table", file))
+        import xarray as xr
+
+        table_file = _path(data, "tyre_table", file)
+        tyre = TableTyre.load(table_file)
+        with xr.open_dataset(table_file) as handle:
+            table = handle.load()
     else:
         from parrt.parameters import load_tyre
         from parrt.testrig import cached_table
@@ -90,28 +96,23 @@ def load_drive_scenario(file: str | Path, *, workers: int = 1) -> dict[str, Any]
         tyre_file = _path(data, "tyre", file)
         table, _ = cached_table(load_tyre(tyre_file), workers=workers)
         tyre = TableTyre.from_dataset(table, source=f"{tyre_file} (test rig, cached)")
+        tyre_parameters = tyre_file
     text = scenario_text(data)
     return {"vehicle": vehicle, "track": track, "driver": driver, "settings": settings,
-            "tyre": tyre, "text": text,
+            "tyre": tyre, "tyre_file": tyre_parameters, "table": table, "text": text,
             "hash": hashlib.sha256(text.encode()).hexdigest()[:16],
             "name": str(data.get("name", file.stem))}
 
 
-@app.command("drive")
-def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
-          out: Path = typer.Option(..., "-o", "--out", help="output directory"),
-          strict: bool = typer.Option(False, "--strict",
-                                      help="a section the car cannot follow is an error"),
-          plots: bool = typer.Option(True, "--plots/--no-plots", help="draw the plots"),
-          workers: int = typer.Option(1, "--workers", help="processes for the tyre table"),
-          ) -> None:
-    """Drive the car over the track: check the track, run, write vehicle_run.nc and plots."""
+def run_drive(pieces: dict[str, Any], *, strict: bool = False,
+              scenario: Path | None = None) -> tuple[Any, list, dict[str, Any]]:
+    """Check the track against the car and drive it; the vehicle run Dataset, the sections the
+    car cannot follow, and a summary."""
     from parrt import __version__
-    from vehicle.datasets import to_dataset, write_dataset
+    from vehicle.datasets import to_dataset
     from vehicle.path import sample
     from vehicle.simulation import prepare, run
 
-    pieces = load_drive_scenario(scenario, workers=workers)
     for problem in pieces["tyre"].problems():
         typer.echo(f"warning: {problem}", err=True)
     path = sample(pieces["track"], 0.5)
@@ -126,6 +127,26 @@ def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
                  pieces["settings"], findings=findings)
     ds = to_dataset(result, scenario=pieces["text"], scenario_hash=pieces["hash"],
                     version=__version__)
+    summary = {"lap_time_s": round(result.lap_time, 2),
+               "nominal_lap_time_s": round(path.nominal_lap_time, 2),
+               "real_time_factor": round(float(result.record[-1, 0]) / result.wall_time, 1),
+               "sections_not_drivable": [f.section for f in findings]}
+    return ds, findings, summary
+
+
+@app.command("drive")
+def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
+          out: Path = typer.Option(..., "-o", "--out", help="output directory"),
+          strict: bool = typer.Option(False, "--strict",
+                                      help="a section the car cannot follow is an error"),
+          plots: bool = typer.Option(True, "--plots/--no-plots", help="draw the plots"),
+          workers: int = typer.Option(1, "--workers", help="processes for the tyre table"),
+          ) -> None:
+    """Drive the car over the track: check the track, run, write vehicle_run.nc and plots."""
+    from vehicle.datasets import write_dataset
+
+    pieces = load_drive_scenario(scenario, workers=workers)
+    ds, findings, summary = run_drive(pieces, strict=strict, scenario=scenario)
     target = write_dataset(ds, Path(out) / "vehicle_run.nc")
     typer.echo(f"wrote {target}")
     if plots:
@@ -133,8 +154,4 @@ def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
 
         for figure in draw_all(ds, Path(out)):
             typer.echo(f"wrote {figure}")
-    summary = {"lap_time_s": round(result.lap_time, 2),
-               "nominal_lap_time_s": round(path.nominal_lap_time, 2),
-               "real_time_factor": round(float(result.record[-1, 0]) / result.wall_time, 1),
-               "sections_not_drivable": [f.section for f in findings]}
     typer.echo(json.dumps(summary))

@@ -1,1 +1,1 @@
-"""Wear maps: worn profiles, depth rates, route extrapolation and sensitivity tables."""
+"""Wear maps: worn profiles, depth rates, per-section wear and the wear report."""

@@ -1,0 +1,38 @@
+"""``parrt run SCENARIO.yaml -o DIR``: the end-to-end wear run."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import typer
+
+from scenarios.cli import app
+from scenarios.progress import interactive
+
+
+@app.command("run")
+def run(scenario: Path = typer.Argument(..., help="wear scenario YAML"),
+        output: Path = typer.Option(..., "-o", "--output", help="directory for the results"),
+        workers: int = typer.Option(min(2, os.cpu_count() or 1),
+                                    help="processes for the tyre table and the wheels"),
+        ) -> None:
+    """Characterise the tyre (cached), drive the car, run the brush tyre on every wheel and
+    write results.nc and report.html."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from scenarios.pipeline import run_scenario
+
+    def progress(stage: str, done: int, total: int) -> None:
+        if interactive():
+            typer.echo(f"{stage}: {done}/{total}", err=True)
+
+    results, rows = run_scenario(scenario, output, workers=workers, progress=progress)
+    view = Table(title=f"{results.attrs.get('tyre', 'tyre')}: {results.attrs['note_lap']}")
+    for column in rows[0]:
+        view.add_column(column, justify="right")
+    for row in rows:
+        view.add_row(*row.values())
+    Console().print(view)
+    typer.echo(f"wrote {output / 'results.nc'} and {output / 'report.html'}")
