@@ -103,20 +103,28 @@ class NoContact(Law):
         return _finish(x, np.zeros((x.size, y_centres.size)), y_widths, 0.0, 0.0)
 
 
+def _same_in_every_row(shape, half_length: float, y_centres: np.ndarray,
+                       y_widths: np.ndarray, fz: float) -> Footprint:
+    """A footprint whose rows all carry ``shape(x / a)`` over ``|x| < a``."""
+    x = _grid(half_length + 2 * GRID_STEP)
+    profile = np.clip(shape(x / half_length), 0.0, None)
+    return _finish(x, np.repeat(profile[:, None], y_centres.size, axis=1), y_widths, fz, 0.0)
+
+
+_BRUSH_THEORY = "Pacejka, Tyre and Vehicle Dynamics, brush model chapter"
+
+
 @FOOTPRINT_MODELS.register("parabolic")
 class Parabolic(Law):
     """Parabolic pressure along a patch of given half-length, uniform across it (brush theory)."""
 
-    source = "Pacejka, Tyre and Vehicle Dynamics, brush model chapter"
+    source = _BRUSH_THEORY
     parameters = (Parameter("half_length", "m", 1e-3, 0.5, "half contact length a", source),)
 
     @staticmethod
     def solve(tyre, values, y_centres, y_widths, fz, tilt, worn_rows, text):
-        a = values["half_length"]
-        x = _grid(a + 2 * GRID_STEP)
-        profile = np.clip(1.0 - (x / a) ** 2, 0.0, None)
-        return _finish(x, np.repeat(profile[:, None], y_centres.size, axis=1), y_widths, fz,
-                       0.0)
+        return _same_in_every_row(lambda u: 1.0 - u ** 2, values["half_length"], y_centres,
+                                  y_widths, fz)
 
 
 @FOOTPRINT_MODELS.register("uniform")
@@ -128,11 +136,8 @@ class Uniform(Law):
 
     @staticmethod
     def solve(tyre, values, y_centres, y_widths, fz, tilt, worn_rows, text):
-        a = values["half_length"]
-        x = _grid(a + 2 * GRID_STEP)
-        profile = (np.abs(x) < a - 1e-12).astype(float)
-        return _finish(x, np.repeat(profile[:, None], y_centres.size, axis=1), y_widths, fz,
-                       0.0)
+        return _same_in_every_row(lambda u: (np.abs(u) < 1.0 - 1e-12).astype(float),
+                                  values["half_length"], y_centres, y_widths, fz)
 
 
 def crown_gap(x: np.ndarray, y: np.ndarray, radius: float, crown_radius: float, tilt: float,
