@@ -157,6 +157,7 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
         dt = (t1 - t0) / steps
         footprint_fz = max(LOAD_STEP * round(fz / LOAD_STEP), LOAD_STEP)
         if state.displacement[RING_Z] == 0.0:
+            # a tyre that has never carried load starts at its static deflection under it
             force = np.zeros_like(state.displacement)
             force[RING_Z] = fz
             state.displacement[:] = model.structure(fz, 0.0).static_deflection(force)

@@ -140,17 +140,16 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
                               {**notes, "tyre": tyre.name})
     rows = []
     for k, wheel in enumerate(scenario["wheels"]):
-        history = histories[k]
         rows.append({
             "wheel": wheel,
             "mass lost [mg]": f"{wear_mass[k].sum() * 1e6:.1f}",
             "per km [mg/km]": f"{wear_mass[k].sum() * 1e6 / distance * 1e3:.0f}",
             "depth rate [mm/1000 km]": f"{rates[k]:.3f}",
             "relative to most worn": f"{ratios[k]:.2f}",
-            "RMS Fy difference to vehicle [N]": f"{tyre_runs['Fy_difference'].values[k].std():.0f}"
-            if "Fy_difference" in tyre_runs else "-",
+            "RMS Fy difference to vehicle [N]":
+                f"{np.sqrt(np.mean(tyre_runs['Fy_difference'].values[k] ** 2)):.0f}"
+                if "Fy_difference" in tyre_runs else "-",
         })
-        del history
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     handle, temporary = tempfile.mkstemp(dir=out, prefix=".results.", suffix=".nc")
