@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +11,7 @@ import numpy as np
 import xarray as xr
 
 from parrt import __version__
+from parrt.files import atomic_output
 from parrt.parameters import TyreParameters
 
 AXIS_SYSTEM = ("ISO 8855 (x forward, y left, z up); forces of the road on the tyre at the "
@@ -93,18 +92,10 @@ def content_hash(data: xr.Dataset) -> str:
 def write_atomic(data: xr.Dataset, path: str | Path) -> Path:
     """Write a Dataset to netCDF through a temporary file and a rename: never half-written."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     data = data.copy()
     data.attrs["content_hash"] = content_hash(data)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(handle)
-    try:
+    with atomic_output(path) as temporary:
         data.to_netcdf(temporary)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
     return path
 
 

@@ -5,8 +5,8 @@ Orchestration only; the numerics live in ``parrt``, ``vehicle`` and ``wearmaps``
 
 from __future__ import annotations
 
+import base64
 import hashlib
-import os
 import tempfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from parrt.files import atomic_output
 from parrt.inputs import InputError, as_float, check_keys, key_line, load_yaml
 from parrt.parameters import load_tyre
 from wearmaps.datasets import WHEELS
@@ -151,22 +152,11 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
                 if "Fy_difference" in tyre_runs else "-",
         })
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=out, prefix=".results.", suffix=".nc")
-    os.close(handle)
-    try:
+    with atomic_output(out / "results.nc") as temporary:
         results.to_netcdf(temporary)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, out / "results.nc")
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
-    figure = out / ".friction_circle.png"
-    combined_slip_diagram(pieces["table"], "Fy", figure)
-    import base64
-
-    extra = {"Friction circle of the tyre (test rig)": base64.b64encode(
-        figure.read_bytes()).decode()}
-    figure.unlink()
+    with tempfile.TemporaryDirectory() as folder:
+        figure = combined_slip_diagram(pieces["table"], "Fy", Path(folder) / "circle.png")
+        extra = {"Friction circle of the tyre (test rig)": base64.b64encode(
+            figure.read_bytes()).decode()}
     write_report(results, out / "report.html", scenario["name"], rows, extra)
     return results, rows

@@ -5,7 +5,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +12,7 @@ import typer
 import xarray as xr
 
 from parrt.datasets import write_atomic
+from parrt.files import atomic_output
 from parrt.inputs import InputError
 from parrt.model import TyreModel
 from parrt.parameters import load_tyre
@@ -65,19 +65,6 @@ def parse_loads(text: str) -> tuple[float, ...]:
     return tuple(sorted(values))
 
 
-def _save_atomic(draw, path: Path) -> None:
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.",
-                                         suffix=path.suffix)
-    os.close(handle)
-    try:
-        draw(Path(temporary))
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
-
-
 @app.command("testrig")
 def testrig(
     tyre_file: Path = typer.Argument(..., help="tyre parameter YAML file"),
@@ -100,16 +87,14 @@ def testrig(
                                          progress=lambda done, total: advance(done))
     output.mkdir(parents=True, exist_ok=True)
     write_atomic(table, output / "tyre_table.nc")
-    _save_atomic(lambda p: combined_slip_diagram(table, "Fy", p), output / "friction_circle.png")
-    _save_atomic(lambda p: combined_slip_diagram(table, "Mz", p), output / "mz_fx.png")
-    _save_atomic(lambda p: pure_slip_curves(table, p), output / "pure_slip.png")
+    for name, draw in (("friction_circle.png", lambda p: combined_slip_diagram(table, "Fy", p)),
+                       ("mz_fx.png", lambda p: combined_slip_diagram(table, "Mz", p)),
+                       ("pure_slip.png", lambda p: pure_slip_curves(table, p))):
+        with atomic_output(output / name) as temporary:
+            draw(temporary)
     summary = table_summary(table, TyreModel(tyre).vertical_stiffness())
-    text = json.dumps(summary, indent=2)
-    handle, temporary = tempfile.mkstemp(dir=output, prefix=".summary.", suffix=".json")
-    with os.fdopen(handle, "w") as stream:
-        stream.write(text + "\n")
-    os.chmod(temporary, 0o644)
-    os.replace(temporary, output / "summary.json")
+    with atomic_output(output / "summary.json") as temporary:
+        temporary.write_text(json.dumps(summary, indent=2) + "\n")
     from rich.console import Console
     from rich.table import Table
 

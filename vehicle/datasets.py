@@ -6,13 +6,12 @@ CF-1.10 global attributes with the axis system, the tool version, the scenario a
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from parrt.files import atomic_output
 from vehicle import kernels as vk
 from vehicle.simulation import WHEELS, DriveRun
 
@@ -149,21 +148,6 @@ def _sections(run: DriveRun) -> dict:
 def write_dataset(ds: xr.Dataset, path: str | Path) -> Path:
     """Write netCDF to a temporary name in the target folder, then rename (atomic)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(handle)
-    try:
-        ds.to_netcdf(tmp)
-        _share(tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    with atomic_output(path) as temporary:
+        ds.to_netcdf(temporary)
     return path
-
-
-def _share(path: str) -> None:
-    """Give a temporary file the permissions of a normally created one (umask honoured)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(path, 0o666 & ~mask)

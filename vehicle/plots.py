@@ -3,12 +3,12 @@ and the per-section accelerations against the track's own (Table 2 for the ideal
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from parrt.files import atomic_output
 from vehicle.metrics import KMH, section_metrics
 
 
@@ -95,28 +95,13 @@ def draw_all(ds: xr.Dataset, folder: str | Path) -> list[Path]:
 
 
 def _save(fig, path: str | Path) -> Path:
-    import tempfile
-
     import matplotlib.pyplot as plt
 
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(handle)
     try:
-        fig.tight_layout()
-        fig.savefig(tmp, dpi=120)
-        _share(tmp)
-        os.replace(tmp, path)
+        with atomic_output(path) as temporary:
+            fig.tight_layout()
+            fig.savefig(temporary, dpi=120)
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     return path
-
-
-def _share(path: str) -> None:
-    """Give a temporary file the permissions of a normally created one (umask honoured)."""
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(path, 0o666 & ~mask)

@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from parrt.files import atomic_output
+
 
 def _pyplot():
     import matplotlib
@@ -105,7 +107,6 @@ td,th{{border:1px solid #999;padding:4px 8px;text-align:right}}img{{max-width:10
 </head><body><h1>{html.escape(title)}</h1>
 <table><tr>{head}</tr>{rows}</table><ul>{notes}</ul>{figures}</body></html>"""
     path = Path(path)
-    temporary = path.with_name(f".{path.name}.tmp")
-    temporary.write_text(page, encoding="utf-8")
-    temporary.replace(path)
+    with atomic_output(path) as temporary:
+        temporary.write_text(page, encoding="utf-8")
     return path
