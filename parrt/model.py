@@ -166,7 +166,7 @@ class TyreModel:
         """
         if ring_tilt == 0.0 or self.tyre.footprint.name != "foundation":
             return ring_tilt
-        flat = solve_footprint(self.tyre, self.grid.y_centres, self.grid.y_widths, fz, 0.0)
+        flat = self.footprint(fz, 0.0)  # cached: the untilted footprint at this load
         modulus = Foundation.modulus(self.tyre, self.tyre.footprint.values, self.grid.y_centres,
                                      self.grid.y_widths)
         foundation_roll = roll_stiffness(flat, modulus, self.grid.y_centres, self.grid.y_widths)

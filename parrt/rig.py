@@ -328,19 +328,18 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
     spin = condition.spin(model.rolling_radius(condition.fz))
     structure = model.structure(condition.fz, spin)
 
-    def evaluate(displacement: np.ndarray, first: bool) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(displacement: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         state.displacement[:] = displacement
         state.velocity[:] = 0.0
         state.acceleration[:] = 0.0
         tilt = 0.0 if rigid else float(displacement[RING_CAMBER])
-        steps = settle_steps if first else max(settle_steps, 1)
-        _advance(model, condition, state, steps, dt, True, tilt)
+        _advance(model, condition, state, settle_steps, dt, True, tilt)
         totals, _ = _advance(model, condition, state, window_steps, dt, True, tilt)
         mean = totals.mean(axis=0)
         return mean, structure.static_deflection(_structure_force(mean))
 
     displacement = np.array(state.displacement) if not rigid else np.zeros(N_STRUCTURE)
-    mean, target = evaluate(displacement, True)
+    mean, target = evaluate(displacement)
     converged = True
     if not rigid:
         # Broyden's method on the two structural quantities that change what the brushes see:
@@ -358,7 +357,7 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
             x = x + step
             displacement = target.copy()
             displacement[keys] = x
-            mean, target = evaluate(displacement, False)
+            mean, target = evaluate(displacement)
             new_residual = target[keys] - x
             change = new_residual - residual
             jacobian += np.outer(change - jacobian @ step, step) / float(step @ step)

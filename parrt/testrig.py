@@ -79,7 +79,7 @@ def _mirror_index(values: np.ndarray) -> np.ndarray:
 
 
 def characterise_load(tyre: TyreParameters, grid: TableGrid, fz: float
-                      ) -> tuple[np.ndarray, np.ndarray, float, float]:
+                      ) -> tuple[np.ndarray, float, float]:
     """Steady forces at one load over the slip and camber grid, and relaxation lengths.
 
     Uses the mirror symmetry ``F(alpha, kappa, -gamma) = M F(-alpha, kappa, gamma)`` (Fx kept,
@@ -88,7 +88,7 @@ def characterise_load(tyre: TyreParameters, grid: TableGrid, fz: float
 
     Returns
     -------
-    (forces, touched, lateral_relaxation, longitudinal_relaxation)
+    (forces, lateral_relaxation, longitudinal_relaxation)
         ``forces[k, a, c, 0:3]`` = Fx, Fy, Mz over (slip_ratio, slip_angle, camber); the two
         relaxation lengths [m].
     """
@@ -132,7 +132,7 @@ def characterise_load(tyre: TyreParameters, grid: TableGrid, fz: float
     longitudinal, _, _ = step_response(model, base, RigCondition(grid.speed, 0.0, 0.01, 0.0,
                                                                  fz),
                                        duration=0.1, column=TOTAL_FX)
-    return forces, np.isfinite(forces), lateral, longitudinal
+    return forces, lateral, longitudinal
 
 
 def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers: int = 1,
@@ -156,8 +156,7 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
     if workers > 1 and len(loads) > 1:
         with ProcessPoolExecutor(max_workers=min(workers, len(loads))) as pool:
             futures = [pool.submit(characterise_load, tyre, grid, fz) for fz in loads]
-            for done, (index, future) in enumerate(zip(range(len(loads)), futures,
-                                                       strict=True), start=1):
+            for done, (index, future) in enumerate(enumerate(futures), start=1):
                 results[index] = future.result()
                 if progress:
                     progress(done, len(loads))
@@ -170,7 +169,7 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
     return tyre_table_dataset(
         tyre, np.array(grid.slip_ratio), np.radians(grid.slip_angle_deg), np.array(loads),
         np.radians(grid.camber_deg), forces[..., 0], forces[..., 1], forces[..., 2],
-        np.array([r[2] for r in results]), np.array([r[3] for r in results]), grid.speed,
+        np.array([r[1] for r in results]), np.array([r[2] for r in results]), grid.speed,
         table_grid=asdict(grid))
 
 
