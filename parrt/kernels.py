@@ -24,7 +24,7 @@ TOTAL_NUMERICAL_POWER = 12
 N_TOTALS = 13
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pressure_factor(code, params, pressure):
     """The pressure-dependent factor of a friction law (computed once per brush and step).
 
@@ -38,7 +38,7 @@ def pressure_factor(code, params, pressure):
     return 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def speed_coefficient(code, params, factor, speed):
     """Sliding friction coefficient and its derivative in speed, given the pressure factor.
 
@@ -79,7 +79,7 @@ def speed_coefficient(code, params, factor, speed):
     return 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def friction_coefficient(code, params, pressure, speed):
     """Sliding friction coefficient ``mu_d(p, v)`` and its derivative in speed.
 
@@ -97,7 +97,7 @@ def friction_coefficient(code, params, pressure, speed):
     return speed_coefficient(code, params, pressure_factor(code, params, pressure), speed)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def static_coefficient(code, params, factor):
     """Static friction coefficient given the pressure factor: ``mu_d`` at ``v -> 0+``."""
     if code == 1:
@@ -107,7 +107,7 @@ def static_coefficient(code, params, factor):
     return 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def static_friction(code, params, pressure):
     """Static friction coefficient ``mu_s(p)``: the limit of ``mu_d`` at vanishing speed [-]."""
     return static_coefficient(code, params, pressure_factor(code, params, pressure))
@@ -125,7 +125,7 @@ SOLVE_STEP_TOLERANCE = 1e-4
 BRACKET_LOG_WIDTH = 60.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def friction_table(code, params):
     """Tabulate the speed shape of a friction law in ``z = ln(speed)`` for the Newton solve.
 
@@ -147,7 +147,7 @@ def friction_table(code, params):
     return table
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def tabulated_coefficient(table, factor, z):
     """Friction coefficient at ``speed = exp(z)`` and its first and second derivatives in z,
     from the table (zero derivatives outside it)."""
@@ -175,7 +175,7 @@ def tabulated_coefficient(table, factor, z):
     return factor * value, factor * slope, factor * curvature
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def log_speed_shape(code, params):
     """Constants of Savkoor's law as a Gaussian in ``z = ln(speed)``: ``ln v_m`` and the
     Gaussian's width ``h**2 / ln(10)**2``; zeros for the other laws.
@@ -187,7 +187,7 @@ def log_speed_shape(code, params):
     return 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sliding_speed(code, params, table, factor, normal_force, admittance, drive, guess):
     """Solve ``admittance * s + mu_d(p, s) * normal_force = drive`` for the sliding speed s.
 
@@ -230,7 +230,7 @@ _START_BOTTOM = np.exp(1.0 - BRACKET_LOG_WIDTH)
 _E_MINUS_ONE = np.exp(-1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def solve_sliding_speed(code, params, table, peak_z, width, factor, normal_force, admittance,
                         drive, guess):
     """:func:`sliding_speed` with Savkoor's constants (:func:`log_speed_shape`) given.
@@ -317,7 +317,7 @@ def solve_sliding_speed(code, params, table, peak_z, width, factor, normal_force
     return np.exp(z), creep_limited(mu, np.exp(z), normal_force, admittance, drive)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def creep_limited(mu, speed, normal_force, admittance, drive):
     """The friction coefficient a creeping brush mobilises when the law's exceeds the drive.
 
@@ -330,7 +330,7 @@ def creep_limited(mu, speed, normal_force, admittance, drive):
     return mu
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pressure_factor_grid(code, params, pressure_grid, land_ratio):
     """:func:`pressure_factor` at every node of a footprint grid (rubber pressure).
 
@@ -358,7 +358,7 @@ def pressure_factor_grid(code, params, pressure_grid, land_ratio):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wear_mass_increment(code, params, friction_power, normal_force, area, width, speed,
                         covered_rate, pass_energy, rho, dt):
     """Mass [kg] a brush loses in one step of length dt [s].
@@ -385,8 +385,27 @@ def wear_mass_increment(code, params, friction_power, normal_force, area, width,
     if code == 0 or friction_power <= 0.0:
         return 0.0
     power_density = friction_power / area
-    # w**k as exp(k ln w): the same to a few ulp (|k ln w| eps), and cheaper than pow
-    powered = np.exp(params[1] * np.log(power_density)) if code <= 4 else 0.0
+    # w**k: for a whole number of quarters (1.25, 1.5, 2...) as w's whole powers times its
+    # square and fourth roots (to a few ulp, and several times cheaper than a logarithm and
+    # an exponential), else as exp(k ln w) (to a few ulp, |k ln w| eps; cheaper than pow)
+    exponent = params[1]
+    quarters = 4.0 * exponent
+    powered = 0.0
+    if code <= 4 and quarters == np.floor(quarters) and 0.0 <= quarters <= 16.0:
+        powered = 1.0
+        for _ in range(int(quarters) // 4):
+            powered *= power_density
+        rest = int(quarters) % 4
+        if rest > 0:
+            half = np.sqrt(power_density)
+            if rest == 1:
+                powered *= np.sqrt(half)
+            elif rest == 2:
+                powered *= half
+            else:
+                powered *= half * np.sqrt(half)
+    elif code <= 4:
+        powered = np.exp(exponent * np.log(power_density))
     if code == 1:
         return params[0] * powered * width * covered_rate * dt
     if code == 2:
@@ -411,7 +430,7 @@ OUT, IN = 0, 1
 EDGE_SUBSTEPS = 4
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def release_brush(kinematics, flags, pass_energy, i, j, k, mass, base_x, base_y):
     """Take a brush out of the patch; return its elastic and vibration energy [J].
 
@@ -429,7 +448,7 @@ def release_brush(kinematics, flags, pass_energy, i, j, k, mass, base_x, base_y)
     return energy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def nominal_pressure(pressure_grid, grid_x0, grid_dx, pressure_scale, x, j):
     """Footprint pressure at abscissa x in row j, linearly interpolated [Pa]."""
     position = (x - grid_x0) / grid_dx
@@ -451,7 +470,7 @@ W_SPEED, W_MU, W_Z, W_LO, W_HI, W_TOP, W_BRACKETED, W_ITERATE, W_BELL = 0, 1, 2,
 SOLVE_WORK_FIELDS = 9
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def solve_sliding_batch(code, params, table, peak_z, width, n, inputs, work, pending):
     """:func:`solve_sliding_speed` for ``n`` brushes at once.
 
@@ -601,7 +620,7 @@ def solve_sliding_batch(code, params, table, peak_z, width, n, inputs, work, pen
                                       inputs[S_ADMITTANCE, b], inputs[S_DRIVE, b])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
                      y_position, pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale,
                      lead_edge,
@@ -700,7 +719,7 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
         slide, solve_work, pending)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def layer_work(n_w, n_y):
     """Work arrays of :func:`layer_step` for a window of ``n_w`` by ``n_y`` brushes."""
     capacity = n_w * n_y
@@ -708,7 +727,7 @@ def layer_work(n_w, n_y):
             np.empty((SOLVE_WORK_FIELDS, capacity)), np.empty(capacity, dtype=np.int64))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
                pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
                trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
@@ -860,9 +879,13 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                 admittance = m_h + viscous
                 drive_x = m_h * v_x - k_total * u_x + k_n * sum_x + viscous * base_x
                 drive_y = m_h * v_y - k_total * u_y + k_n * sum_y + viscous * base_y
-                drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
+                # stick test on squares: the root (and its latency before the branch) only
+                # for the sliding brushes
+                drive2 = drive_x * drive_x + drive_y * drive_y
                 limit = static_coefficient(friction_code, friction_params, factor) * normal_force
-                if drive > limit and n_sub == 1:
+                sticks = drive2 <= limit * limit
+                drive = 0.0 if sticks else np.sqrt(drive2)
+                if not sticks and n_sub == 1:
                     # a whole step's slide: solved with the others after this loop
                     slide_index[n_slide, 0] = i
                     slide_index[n_slide, 1] = j
@@ -882,7 +905,7 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                     slide[S_UY, n_slide] = u_y
                     n_slide += 1
                     continue
-                if drive <= limit:
+                if sticks:
                     new_vx = 0.0
                     new_vy = 0.0
                     force_x = -drive_x
@@ -932,6 +955,8 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                 contact += h
     solve_sliding_batch(friction_code, friction_params, friction_table, peak_z, bell_width,
                         n_slide, slide, solve_work, pending)
+    # the brushes are closed as in the loop above, written out again: a shared function (not
+    # inlined) halves the layer's speed, its call paying reference counts on its arrays
     for b in range(n_slide):
         i = slide_index[b, 0]
         j = slide_index[b, 1]
@@ -995,7 +1020,7 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
     totals[TOTAL_NUMERICAL_POWER] = numerical / dt
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def newmark_step(displacement, velocity, acceleration, force, mass_matrix, damping_matrix,
                  effective_inverse, dt):
     """One trapezoidal (Newmark average-acceleration) step of M a + C v + K q = f.
@@ -1047,14 +1072,14 @@ PLATE_X, PLATE_Y, PLATE_YAW = 6, 7, 8
 N_STRUCTURE = 9
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position,
                  pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
                  trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
                  coupling, friction_code, friction_params, friction_table, wear_code,
                  wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx,
-                 hub_vy, hub_spin, camber, rigid, displacement, velocity, acceleration, mass_matrix,
-                 damping_matrix, effective_inverse, totals_record, state_record):
+                 hub_vy, hub_spin, camber_yaw_rate, rigid, displacement, velocity, acceleration,
+                 mass_matrix, damping_matrix, effective_inverse, totals_record, state_record):
     """Advance the tyre on imposed hub motion by ``n_steps`` steps of ``dt``.
 
     The brush layer is stepped first with the plate velocity of the previous step, then the
@@ -1075,8 +1100,9 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         Hub velocity over the road in the wheel frame [m/s].
     hub_spin : float
         Wheel (rim) spin rate [rad/s], positive rolling forward.
-    camber : float
-        Inclination of the ring to the road [rad]; its spin component adds yaw rate.
+    camber_yaw_rate : float
+        Yaw rate the ring's inclination adds to the belt in the patch [rad/s]
+        (:meth:`parrt.model.TyreModel.camber_yaw_rate`).
     rigid : bool
         Frozen structure: the plate keeps the yaw in ``displacement`` and does not move (all
         zeros: a rigid carcass).
@@ -1127,7 +1153,7 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         rolling_speed = ring_spin * rolling_radius
         slip_x = road_x + plate_vx - rolling_speed
         slip_y = road_y + plate_vy
-        yaw_rate = plate_yaw_rate + hub_spin * np.sin(camber)
+        yaw_rate = plate_yaw_rate + camber_yaw_rate
         travel = np.sqrt(hub_vx * hub_vx + hub_vy * hub_vy)
         layer_step(
             kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,

@@ -157,6 +157,18 @@ class TyreModel:
         free pitch, and so is the road area each one covers."""
         return self.rolling_radius(fz) / self.tyre.values["unloaded_radius"]
 
+    def camber_yaw_rate(self, spin: float, inclination: float) -> float:
+        """Yaw rate an inclined ring adds to the belt in the patch [rad/s].
+
+        A rigid disc rolling at ``spin`` [rad/s] inclined by ``inclination`` [rad] turns its
+        contact path at ``spin sin(inclination)``, the camber spin of brush theory. The belt of
+        a radial tyre is stiff in its own plane and keeps the path in the patch nearly
+        straight, so only ``1 - camber_reduction`` of that spin reaches the tread (Pacejka's
+        camber reduction factor); without it a brush tyre's camber stiffness is about three
+        times that of a radial tyre.
+        """
+        return (1.0 - self.tyre.values["camber_reduction"]) * spin * float(np.sin(inclination))
+
     def structure(self, fz: float, spin: float) -> Structure:
         """Ring and plate matrices at load ``fz`` [N] and spin [rad/s]."""
         return build_structure(self.tyre, fz, spin)

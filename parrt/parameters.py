@@ -125,6 +125,11 @@ _DECLARED: list[Parameter] = [
     _p("structure", "plate_mass", "kg", 1e-3, 10.0, "mass of the contact plate", _RR),
     _p("structure", "plate_yaw_inertia", "kg m2", 1e-6, 1.0,
        "contact plate moment of inertia about the road normal", _RR),
+    _p("structure", "camber_reduction", "1", 0.0, 0.95,
+       "share of the camber spin Omega sin(gamma) kept from the tread by the belt's in-plane "
+       "stiffness (camber reduction factor epsilon_gamma)",
+       "Pacejka (2012), Tire and Vehicle Dynamics, 3rd ed., section 4.3.3 (spin slip "
+       "phi = -(psi_dot - (1 - epsilon_gamma) Omega sin gamma) / V; MF-Tyre PECP1)"),
     _p("structure", "load_exponent", "1", 0.0, 2.0,
        "residual stiffness and damping scale as (Fz/reference_load)**load_exponent",
        "assumption: residual belt stiffness grows with contact length"),

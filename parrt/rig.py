@@ -230,7 +230,8 @@ def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_step
         model.tyre.values["neighbour_coupling"], model.friction_code, model.friction_params,
         model.friction_table, model.wear_code, model.wear_params, model.rho,
         model.tyre.values["land_ratio"],
-        -footprint.x0, radius, hub_vx, hub_vy, spin, condition.camber + ring_tilt, rigid,
+        -footprint.x0, radius, hub_vx, hub_vy, spin,
+        model.camber_yaw_rate(spin, condition.camber + ring_tilt), rigid,
         state.displacement, state.velocity, state.acceleration,
         *model.stepping_matrices(condition.fz, spin, dt), totals, states)
     _check_finite(totals, condition)

@@ -222,6 +222,12 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
         worn_depth_m=[] if worn_depth is None else [float(d) for d in worn_depth])
 
 
+#: Revision of what the rig measures for given parameters: part of the cache key, raised with
+#: every change of the model or its numerics that moves the table (2: camber reduction factor),
+#: so that no cached table of an older model is reused.
+TABLE_REVISION = 2
+
+
 def cache_directory() -> Path:
     """Where tables are cached: ``$PARRT_CACHE_DIR``, else ``~/.cache/parrt``."""
     return Path(os.environ.get("PARRT_CACHE_DIR", Path.home() / ".cache" / "parrt"))
@@ -247,7 +253,7 @@ def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
         rounded = np.round(np.asarray(worn_depth, dtype=float), 7)
         worn = "_worn" + hashlib.sha256(rounded.tobytes()).hexdigest()[:12]
     path = cache_directory() / (f"tyre_table_{tyre.digest()}_{grid.digest()}{worn}_"
-                                f"{__version__}.nc")
+                                f"{__version__}_r{TABLE_REVISION}.nc")
     if use_cache:
         table = read_verified(path)
         if table is not None:

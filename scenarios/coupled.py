@@ -143,7 +143,8 @@ class WheelTyre:
             grid.area * (radius / self.unloaded_radius), grid.width, self.coupling,
             model.friction_code, model.friction_params, model.friction_table, model.wear_code,
             model.wear_params, model.rho, self.land_ratio, -footprint.x0, radius, vx, vy,
-            spin, tilt, False, state.displacement, state.velocity, state.acceleration,
+            spin, model.camber_yaw_rate(spin, tilt), False, state.displacement, state.velocity,
+            state.acceleration,
             *matrices, totals, structure)
         finished = _time.perf_counter()
         times.footprints += between - clock

@@ -38,12 +38,13 @@ structure:
   ring_tilt_inertia: 0.315  # kg m^2; half the spin inertia (thin ring)
   plate_mass: 0.5    # kg; tread and belt in the patch
   plate_yaw_inertia: 1.7e-3 # kg m^2; 0.5 kg over a 0.14 m x 0.145 m rectangle
+  camber_reduction: 0.7      # the stiff belt keeps the contact path nearly straight: 30 % of the rigid-disc camber spin reaches the tread, camber stiffness ~1 N/N/rad as on radial tyres (docs/tyre.md)
   load_exponent: 0.3        # residual stiffness grows with patch length (~Fz^0.3 at constant pressure)
   pressure_exponent: 0.5    # sidewall stiffness of a membrane ~ sqrt(p) over the working range
 
 compound:
   rho: 1150.0        # kg/m^3; carbon-black filled SBR/BR tread compound
-  E_prime: 2.8e6     # Pa; effective tread storage modulus at 70 C and 100 Hz (seed 002): compound 3-5 MPa, softened by sipes and block edges
+  E_prime: 2.55e6    # Pa; effective tread storage modulus at 70 C and 100 Hz (seed 002): compound 3-5 MPa, softened by sipes and block edges; with the belt puts C_alpha at 85 kN/rad
   tan_delta: 0.20    # loss factor of a passenger tread at 70 C
   linearisation_frequency: 100.0  # Hz; seed 002 section 2.2
 
@@ -77,8 +78,8 @@ friction:
 
 wear:
   model: power_law   # eqs. 5-6 of seed 002, covered area read as the lab normalises it
-  k_1: 1.5e-10       # kg m^-2 (W m^-2)^-k_2; ~0.15 g/km at 0.5 deg slip angle and 0.3 % drive slip, 20 m/s, 4.5 kN (a calm-route operating point, docs/tyre.md)
-                     # checked over scenarios/calm_route.yaml (50-100 km/h, |ay| <= 1.7 m/s^2): 150-190 mg/km per front tyre, 75-185 per rear (docs/wear.md)
+  k_1: 1.5e-10       # kg m^-2 (W m^-2)^-k_2; ~0.14 g/km at 0.5 deg slip angle and 0.3 % drive slip, 20 m/s, 4.5 kN (a calm-route operating point, docs/tyre.md)
+                     # checked over scenarios/calm_route.yaml (50-100 km/h, |ay| <= 1.7 m/s^2): 79-107 mg/km per front tyre, 31-104 per rear (docs/wear.md)
   k_2: 1.25          # wear grows faster than frictional power, as rubber abrasion does
 
 footprint:

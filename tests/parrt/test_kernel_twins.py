@@ -791,7 +791,8 @@ def test_advance_tyre(tyre, friction, wear, rigid, coupling):
                 grid.mass, grid.stiffness, grid.damping, grid.area, grid.width,
                 model.tyre.values["neighbour_coupling"], code, params, table, wear_code,
                 wear_params, model.rho, model.tyre.values["land_ratio"], -footprint.x0,
-                radius, hub_vx, hub_vy, spin, camber, rigid, state.displacement,
+                radius, hub_vx, hub_vy, spin, model.camber_yaw_rate(spin, camber), rigid,
+                state.displacement,
                 state.velocity, state.acceleration, structure.mass, structure.damping,
                 structure.effective_inverse(dt), totals, record)
         return state, totals, record

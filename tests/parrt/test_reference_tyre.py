@@ -65,3 +65,29 @@ def test_lateral_relaxation_length_in_envelope(model):
     assert 0.3 <= length <= 0.6
     # the response settles on the steady value the steady solver finds
     assert run.wheel_forces()[1][-200:].mean() == pytest.approx(final, rel=0.005)
+
+
+def test_camber_stiffness_that_of_a_radial_tyre(model):
+    """With the camber reduction factor the camber thrust is about 1 N per N per rad (radial
+    passenger tyres 0.6-1.4), not the 3.4 of the full rigid-disc camber spin; ISO: a positive
+    inclination pushes towards -y."""
+    camber = math.radians(1.0)
+    result = steady_state(model, RigCondition(SPEED, 0.0, 0.0, camber, FZ))
+    assert result.fy < 0.0
+    assert 0.6 <= -result.fy / (FZ * camber) <= 1.4
+
+
+def test_camber_reduction_scales_the_camber_spin(reference_tyre):
+    """Rigid carcass, small camber, no slip: the brushes stick but for a few at the trailing
+    edge, so the camber thrust is linear in the camber spin and the factor scales it; the
+    rigid-disc path (no reduction) gives brush theory's order of magnitude, about 2 N/N/rad."""
+    camber = math.radians(0.5)
+    condition = RigCondition(SPEED, 0.0, 0.0, camber, FZ)
+    thrust = {}
+    for reduction in (0.0, 0.6):
+        model = TyreModel(reference_tyre.replace(camber_reduction=reduction))
+        result = steady_state(model, condition, rigid=True)
+        assert result.sliding_fraction < 0.05
+        thrust[reduction] = result.fy
+    assert thrust[0.6] / thrust[0.0] == pytest.approx(0.4, rel=0.01)
+    assert 1.6 <= -thrust[0.0] / (FZ * camber) <= 2.6

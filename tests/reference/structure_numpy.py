@@ -63,7 +63,7 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
                  trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
                  coupling, friction_code, friction_params, friction_table, wear_code,
                  wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx,
-                 hub_vy, hub_spin, camber, rigid, displacement, velocity, acceleration,
+                 hub_vy, hub_spin, camber_yaw_rate, rigid, displacement, velocity, acceleration,
                  mass_matrix, damping_matrix, effective_inverse, totals_record, state_record
                  ) -> None:
     """Advance the tyre on imposed hub motion by ``n_steps`` steps of ``dt``.
@@ -73,7 +73,7 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
     holds the ``2 ceil(L / (R pitch)) + 3`` brushes nearest the contact centre, material brush
     ``i`` at ``x = R (i pitch - rotation)``; the hub velocity is turned into the plate's frame
     by the plate yaw; the belt slips over the road at ``hub velocity + plate velocity - belt
-    speed``, and yaws at the plate yaw rate plus the camber spin ``Omega sin(camber)``; then the
+    speed``, and yaws at the plate yaw rate plus the camber's ``camber_yaw_rate``; then the
     brush layer steps and, unless rigid, the structure takes a Newmark step under
     ``(Fx, Fy, Mz)`` on the plate and ``(Fz, Mx)`` on the ring.
     """
@@ -99,8 +99,8 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
             pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
             trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
             coupling, road_x + plate_velocity[PLATE_X] - rolling_speed,
-            road_y + plate_velocity[PLATE_Y], plate_velocity[PLATE_YAW] + hub_spin * np.sin(
-                camber), rolling_speed, np.hypot(hub_vx, hub_vy), dt, friction_code,
+            road_y + plate_velocity[PLATE_Y], plate_velocity[PLATE_YAW] + camber_yaw_rate,
+            rolling_speed, np.hypot(hub_vx, hub_vy), dt, friction_code,
             friction_params, friction_table, wear_code, wear_params, rho, land_ratio)
         totals_record[step] = totals
         if not rigid:

@@ -8,7 +8,7 @@ slip, pneumatic trail for the aligning moment, relaxation lengths ~0.4 m (latera
 positive inclination (rotation about x) negative Fy.
 
 The camber terms can be set to those of the reference 195/65 R15 of the test rig
-(:data:`REFERENCE_CAMBER`: a camber stiffness of about 3.2 Fz and a camber moment turning the
+(:data:`REFERENCE_CAMBER`: a camber stiffness of about 0.94 Fz and a camber moment turning the
 wheel towards its camber thrust) for tests whose physics hinges on them.
 """
 
@@ -25,9 +25,9 @@ MU_LOAD = -0.08  # relative change of mu per unit relative load change
 C_GAMMA_PER_FZ = 1.0  # camber stiffness / Fz [1/rad]
 TRAIL0 = 0.035  # m, pneumatic trail at zero slip, FZ0
 #: Camber stiffness / Fz [1/rad] and residual camber moment / (Fz gamma) [m/rad] giving the
-#: reference 195/65 R15 table's Fy -1018 N and Mz -33 N m at 4 deg and 4.5 kN (the residual
-#: moment also outweighs the +35 N m the pneumatic trail gives the camber thrust).
-REFERENCE_CAMBER = {"camber_stiffness_per_fz": 3.24, "camber_moment_per_fz": 0.217}
+#: reference 195/65 R15 table's Fy -295 N and Mz -10.0 N m at 4 deg and 4.5 kN (the residual
+#: moment also outweighs the +10 N m the pneumatic trail gives the camber thrust).
+REFERENCE_CAMBER = {"camber_stiffness_per_fz": 0.94, "camber_moment_per_fz": 0.065}
 
 
 def mu(fz):
