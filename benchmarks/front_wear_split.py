@@ -10,7 +10,7 @@ makes of them, and the tread mass lost in both cases. Run:
 
     python benchmarks/front_wear_split.py [--sections S4 S8] [--workers 2]
 
-About a minute per second of simulated section on two cores (S4 is 11 s, S8 5 s).
+About a minute per section on two cores (S4 is 11 s simulated, S8 5 s).
 """
 
 from __future__ import annotations
