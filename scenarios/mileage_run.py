@@ -30,7 +30,7 @@ from parrt.inputs import InputError, as_float, check_keys, key_line, mapping_lin
 from wearmaps.mileage import PROFILE_FEEDBACK, MileagePlan, long_mileage
 
 if TYPE_CHECKING:
-    from scenarios.pipeline import LapRun, WheelPool
+    from scenarios.run_modes import LapRun, WheelPool
 
 MILEAGE_KEYS = ("distance", "interval", "feedback", "compare_without_feedback")
 REQUIRED_KEYS = ("distance", "interval", "feedback")
@@ -135,14 +135,14 @@ def run_mileage(scenario: dict[str, Any], lap: LapRun, rho: float, cell_area: np
         The validated scenario (:func:`scenarios.pipeline.load_run_scenario`, with
         ``tyre_file`` resolved).
     lap
-        The two-stage lap (:class:`scenarios.pipeline.LapRun`): its wear maps are the new
+        The two-stage lap (:class:`scenarios.run_modes.LapRun`): its wear maps are the new
         tyres' lap, its hub histories are replayed on the worn tyres.
     rho
         Tread density [kg/m3].
     cell_area
         Rubber area of a brush in each row [m2], ``(y,)``.
     pool
-        The :class:`scenarios.pipeline.WheelPool` of the lap.
+        The :class:`scenarios.run_modes.WheelPool` of the lap.
     progress
         ``progress(stage, done, total)``: ``("mileage", intervals done, intervals)``.
 

@@ -19,9 +19,6 @@ from __future__ import annotations
 import base64
 import hashlib
 import tempfile
-from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -31,13 +28,12 @@ import xarray as xr
 from parrt.files import atomic_output
 from parrt.inputs import InputError, as_float, check_keys, closest, key_line, load_yaml
 from parrt.parameters import INTEGER_PARAMETERS, load_tyre, read_parameter
-from parrt.registry import Registry
 from scenarios.mileage_run import load_mileage
+from scenarios.run_modes import COUPLING, LapRun, Progress, WheelPool
 from wearmaps.datasets import WHEELS
 
 SCENARIO_KEYS = ("name", "drive", "tyre", "wheels", "chunk", "coupling", "grid", "mileage")
 GRID_KEYS = {"pitch": "circumferential_pitch", "rows": "lateral_rows"}
-Progress = Callable[[str, int, int], None]
 
 
 def load_run_scenario(file: str | Path) -> dict[str, Any]:
@@ -105,133 +101,6 @@ def _load_grid(data: Any, file: Path) -> dict[str, float | int | None]:
             value = read_parameter(section, key, symbol, file=file, name=f"grid.{key}")
             out[key] = int(value) if symbol in INTEGER_PARAMETERS else value
     return out
-
-
-@dataclass
-class LapRun:
-    """One lap of the car with the brush tyres of the wheels asked for.
-
-    Attributes
-    ----------
-    vehicle_run : xarray.Dataset
-        The car's run (:func:`vehicle.datasets.to_dataset`), hub histories of all four wheels.
-    tyre_runs : list of xarray.Dataset
-        Chunk means of each wheel's brush tyre (:func:`parrt.simulate.history_dataset`).
-    wear_mass : numpy.ndarray
-        Lost mass per brush [kg], ``(wheel, theta, y)``.
-    summary : dict
-        ``lap_time_s``, ``nominal_lap_time_s``, ``sections_not_drivable`` and what the mode
-        adds.
-    """
-
-    vehicle_run: xr.Dataset
-    tyre_runs: list[xr.Dataset]
-    wear_mass: np.ndarray
-    summary: dict[str, Any]
-
-
-class _Mode:
-    """A coupling mode: how the car and the brush tyres are run over the lap."""
-
-    def __init__(self, run: Callable[..., LapRun], replays: bool, doc: str) -> None:
-        self.run = run
-        self.replays = replays  # whether the brush tyre replays hub histories (mileage needs it)
-        self.__doc__ = doc
-
-
-COUPLING: Registry[_Mode] = Registry("coupling mode")
-
-
-def _wheel_job(tyre_file: str, history, chunk: float, pitch: float | None, rows: int | None,
-               worn_depth: np.ndarray | None):
-    """One wheel's brush-tyre run on a hub history (in a worker process): its chunk Dataset
-    and its lost mass per brush [kg]; ``worn_depth`` [m] per row, None for a new tyre."""
-    from parrt.model import TyreModel
-    from parrt.simulate import simulate_history
-
-    model = TyreModel(load_tyre(tyre_file), pitch=pitch, rows=rows, worn_depth=worn_depth)
-    run, state = simulate_history(model, history, chunk=chunk)
-    return run, state.wear_mass
-
-
-class WheelPool:
-    """Runs :func:`_wheel_job` s in up to ``workers`` processes (here, with one), kept for the
-    whole wear run so a long mileage does not start processes every interval.
-
-    On an error or an interrupt the queued jobs are cancelled and running ones not waited for
-    (a wheel's lap takes minutes).
-    """
-
-    def __init__(self, workers: int, n_wheels: int) -> None:
-        self.workers = max(1, min(int(workers), n_wheels))
-        self._pool: ProcessPoolExecutor | None = None
-
-    def __enter__(self) -> WheelPool:
-        if self.workers > 1:
-            self._pool = ProcessPoolExecutor(max_workers=self.workers)
-        return self
-
-    def __exit__(self, kind, error, trace) -> None:
-        if self._pool is not None:
-            if error is None:
-                self._pool.shutdown()
-            else:
-                self._pool.shutdown(wait=False, cancel_futures=True)
-
-    def run(self, jobs: list[tuple], progress: Progress | None = None,
-            stage: str = "tyres") -> list[tuple[xr.Dataset, np.ndarray]]:
-        """Outcomes of the jobs, in their order."""
-        outcomes = []
-        if self._pool is None:
-            for done, job in enumerate(jobs, start=1):
-                outcomes.append(_wheel_job(*job))
-                if progress:
-                    progress(stage, done, len(jobs))
-            return outcomes
-        futures = [self._pool.submit(_wheel_job, *job) for job in jobs]
-        for done, future in enumerate(futures, start=1):
-            outcomes.append(future.result())
-            if progress:
-                progress(stage, done, len(jobs))
-        return outcomes
-
-
-def _two_stage(scenario: dict[str, Any], pieces: dict[str, Any], tyre, pool: WheelPool,
-               progress: Progress | None) -> LapRun:
-    from parrt.simulate import HubHistory
-    from scenarios.drive_command import run_drive
-
-    vehicle_run, _, summary = run_drive(pieces)
-    if progress:
-        progress("vehicle", 0, len(scenario["wheels"]))
-    grid = scenario["grid"]
-    jobs = [(str(scenario["tyre_file"]), HubHistory.from_vehicle_run(vehicle_run, wheel),
-             scenario["chunk"], grid["pitch"], grid["rows"], None)
-            for wheel in scenario["wheels"]]
-    outcomes = pool.run(jobs, progress)
-    return LapRun(vehicle_run, [o[0] for o in outcomes], np.stack([o[1] for o in outcomes]),
-                  {**summary, "coupling": "two_stage"})
-
-
-def _coupled(scenario: dict[str, Any], pieces: dict[str, Any], tyre, pool: WheelPool,
-             progress: Progress | None) -> LapRun:
-    from scenarios.coupled import run_coupled
-
-    run = run_coupled(pieces, tyre, scenario["wheels"], scenario["chunk"],
-                      pitch=scenario["grid"]["pitch"], rows=scenario["grid"]["rows"],
-                      progress=progress)
-    return LapRun(run.vehicle_run, run.tyre_runs, np.stack([s.wear_mass for s in run.states]),
-                  {**run.summary, "coupling": "coupled"})
-
-
-COUPLING.register("two_stage")(_Mode(
-    _two_stage, True,
-    "Seed 002's chain (section 6.1): the car on table tyres, then each wheel's hub history "
-    "on the brush tyre (the wheels in parallel processes)."))
-COUPLING.register("coupled")(_Mode(
-    _coupled, False,
-    "The four brush tyres inside the vehicle loop: the car drives on their forces "
-    "(scenarios.coupled, docs/vehicle.md), one process."))
 
 
 def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,

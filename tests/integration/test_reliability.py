@@ -9,7 +9,7 @@ import pytest
 import xarray as xr
 
 import parrt.testrig
-import scenarios.pipeline
+import scenarios.run_modes
 from scenarios.cli import main
 from tests.integration.short_run import TINY_TRACK, mirrored, write_run
 from tests.vehicle.synthetic_table import make_table
@@ -23,7 +23,7 @@ def run(scenario, out) -> None:
 
 def test_an_interrupted_run_leaves_no_results(tmp_path, monkeypatch):
     scenario = write_run(tmp_path, TINY_TRACK, wheels="[LF, RF]", chunk=0.01)
-    real_job = scenarios.pipeline._wheel_job
+    real_job = scenarios.run_modes._wheel_job
     calls = []
 
     def interrupted_on_the_second_wheel(*args):
@@ -32,7 +32,7 @@ def test_an_interrupted_run_leaves_no_results(tmp_path, monkeypatch):
             raise KeyboardInterrupt
         return real_job(*args)
 
-    monkeypatch.setattr(scenarios.pipeline, "_wheel_job", interrupted_on_the_second_wheel)
+    monkeypatch.setattr(scenarios.run_modes, "_wheel_job", interrupted_on_the_second_wheel)
     out = tmp_path / "out"
     # the command line ends an interrupted run with exit code 130, as a shell does
     assert main(["run", str(scenario), "-o", str(out), "--workers", "1"]) == 130

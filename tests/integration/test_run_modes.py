@@ -14,7 +14,8 @@ import xarray as xr
 
 from parrt.inputs import InputError
 from scenarios.cli import main
-from scenarios.pipeline import COUPLING, load_run_scenario, run_scenario
+from scenarios.pipeline import load_run_scenario, run_scenario
+from scenarios.run_modes import COUPLING
 from tests.integration.short_run import ROOT, TINY_TRACK, write_run
 
 COARSE_GRID = "grid:\n  pitch: 0.02\n  rows: 4\n"
@@ -99,12 +100,12 @@ def test_bad_mileage_and_grid_entries_name_their_key_and_line(tmp_path, extra, k
 
 
 def test_an_interval_shorter_than_the_lap_is_refused_before_the_run(tmp_path, monkeypatch):
-    import scenarios.pipeline
+    import scenarios.run_modes
 
     def no_lap(*args):
         raise AssertionError("the lap should not be run")
 
-    monkeypatch.setattr(scenarios.pipeline, "_wheel_job", no_lap)
+    monkeypatch.setattr(scenarios.run_modes, "_wheel_job", no_lap)
     file = scenario(tmp_path, COARSE_GRID + MILEAGE.replace("interval: 50000", "interval: 5"))
     with pytest.raises(InputError, match="shorter than the lap") as caught:
         run_scenario(file, tmp_path / "out")
