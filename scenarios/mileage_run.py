@@ -114,8 +114,8 @@ class MileageOutcome:
         Laps of the brush tyres simulated for it, the new tyre's included.
     rms_fy_difference : numpy.ndarray
         RMS of the brush tyre's Fy minus the car's over the lap each interval of ``result``
-        wore by [N], ``(interval, wheel)``: the replays keep the new tyres' slip angles, so
-        this shows how far the worn tyre's force drifts from what the car needed.
+        wore by [N], ``(interval, wheel)``: the replays correct the slips towards the car's
+        forces, so this shows how far the worn tyre is from giving what the car needed.
     """
 
     result: xr.Dataset
