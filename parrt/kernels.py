@@ -427,7 +427,7 @@ N_KINEMATICS = 4
 # contact flags
 OUT, IN = 0, 1
 # the patch edges, where the pressure changes fastest, are sub-stepped this many times
-EDGE_SUBSTEPS = 4
+EDGE_SUBSTEPS = 2
 
 
 @njit(cache=True, error_model="numpy")
@@ -631,20 +631,26 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     """Advance every brush in the patch window by one step and sum the contact forces.
 
     Each brush tip (modal mass, shear spring and damper to its base, springs to its neighbours)
-    is integrated by backward Euler, L-stable for these stiff, light, nearly critically damped
-    elements; it dissipates ``K|du|^2/2 + m|dv|^2/2`` per step, first order in the step and
-    reported as numerical power so the energy balance closes. Neighbour coupling is implicit in
-    the brush's own deflection and explicit in its neighbours' (Jacobi), taken at the end of the
-    step as predicted from its start, ``u + dt (v - v_base)``. Brushes
-    near the patch edges, within ``edge_band`` inside a row's leading or trailing edge, are
-    advanced in ``EDGE_SUBSTEPS`` sub-steps at their own positions: there the friction limit
-    changes within a step, and at the trailing edge the brushes snap back. Stick/slip is a
-    return mapping on the friction disc: with the tip stuck, the implicit update gives the force
-    needed to stick; when that exceeds ``mu_s F_n`` the brush slides with ``mu_d(p, s) F_n``
-    opposite the sliding velocity, the speed ``s`` solving the same implicit update
-    (:func:`sliding_speed`). A brush entering the patch starts undeformed with its tip moving
-    with its base and is advanced only for the time since it crossed the edge; a brush leaving
-    releases its elastic and vibration energy (:func:`release_brush`) and starts anew.
+    moves at one velocity through the step, found implicitly: backward Euler for its inertia
+    and damper, L-stable for these stiff, light, overdamped elements, and the trapezoidal rule
+    for its spring, which acts with the mean of the start and end deflections. Everything the
+    step's forces depend on (footprint pressure, friction limit, base velocity, lever arms) is
+    taken at the brush's position at mid-step. The update is second order in the step where
+    the brush sticks or slides (the slow motion that forces and wear come from), stores the
+    elastic energy exactly and dissipates only ``m|dv|^2/2`` per step, reported as numerical
+    power so that the energy balance closes. Neighbour coupling is implicit in the brush's own
+    deflection and explicit in its neighbours' (Jacobi), taken at mid-step as predicted from
+    the step's start, ``u + dt/2 (v - v_base)``. Brushes near the patch edges, within
+    ``edge_band`` inside a row's leading or trailing edge, are advanced in ``EDGE_SUBSTEPS``
+    sub-steps at their own positions: there the friction limit changes within a step, and at
+    the trailing edge the brushes snap back. Stick/slip is a return mapping on the friction
+    disc: with the tip stuck, the implicit update gives the force needed to stick; when that
+    exceeds ``mu_s F_n`` the brush slides with ``mu_d(p, s) F_n`` opposite the sliding
+    velocity, the speed ``s`` solving the same implicit update (:func:`sliding_speed`). A
+    brush whose mid-step position has entered the patch starts undeformed with its tip moving
+    with its base and is advanced only for the time since it crossed the edge (from the middle
+    of that time); a brush whose mid-step position has left releases its elastic and vibration
+    energy (:func:`release_brush`) and starts anew.
 
     The brushes of a step are independent (the neighbours enter through their predicted
     deflections), which the evaluation uses: the sliding brushes of whole steps are collected
@@ -740,7 +746,7 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
     n_w = theta_index.shape[0]
     coupled = coupling > 0.0
     if coupled:
-        # the neighbours' deflections at the end of the step, predicted from their state at its
+        # the neighbours' deflections at mid-step, predicted from their state at the step's
         # start (exact for a brush that stays stuck): Jacobi with this predictor lags by the
         # step squared, not by the step
         for w in range(n_w):
@@ -750,10 +756,11 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                     old[w, j, 0] = 0.0
                     old[w, j, 1] = 0.0
                 else:
-                    old[w, j, 0] = kinematics[i, j, UX] + dt * (
+                    old[w, j, 0] = kinematics[i, j, UX] + 0.5 * dt * (
                         kinematics[i, j, VX] - (slip_x - yaw_rate * y_position[j]))
-                    old[w, j, 1] = kinematics[i, j, UY] + dt * (
-                        kinematics[i, j, VY] - (slip_y + yaw_rate * x_position[w]))
+                    old[w, j, 1] = kinematics[i, j, UY] + 0.5 * dt * (
+                        kinematics[i, j, VY] - (slip_y + yaw_rate * (
+                            x_position[w] + 0.5 * rolling_speed * dt)))
     # per-row constants: the neighbour springs (two around, one per row beside) and the
     # implicit update of a whole step
     k_n_row = np.empty(n_y)
@@ -769,7 +776,7 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
             n_neighbours = 2 + (1 if j > 0 else 0) + (1 if j < n_y - 1 else 0)
             k_total_row[j] = k + n_neighbours * k_n_row[j]
         m_h_row[j] = mass[j] / dt
-        viscous_row[j] = k_total_row[j] * dt + damping[j]
+        viscous_row[j] = 0.5 * k_total_row[j] * dt + damping[j]
         covered_row[j] = 0.0
         if contact_length[j] > 0.0:
             covered_row[j] = (area[j] / width[j]) * travel_speed / contact_length[j]
@@ -814,9 +821,9 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
             have_neighbours = False
             for sub in range(n_sub):
                 # the brush moves through the patch at the rolling speed within the step
-                x = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
+                x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
+                x = x_step + 0.5 * rolling_speed * h_sub
                 base_x = slip_x - yaw_rate * y
-                base_y = slip_y + yaw_rate * x
                 # footprint pressure and friction factor, linearly interpolated in the row
                 position = (x - grid_x0) / grid_dx
                 k_low = int(np.floor(position))
@@ -832,7 +839,8 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                 if nominal <= 0.0:
                     if flags[i, j] != OUT:
                         exit_energy += release_brush(
-                            kinematics, flags, pass_energy, i, j, k, mass[j], base_x, base_y)
+                            kinematics, flags, pass_energy, i, j, k, mass[j], base_x,
+                            slip_y + yaw_rate * x)
                     continue
                 if coupled and not have_neighbours:
                     # Jacobi on the predicted deflections of the neighbours; the window
@@ -851,6 +859,7 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                         sum_x += old[w + 1, j, 0]
                         sum_y += old[w + 1, j, 1]
                 normal_force = nominal * area[j] / land_ratio
+                base_y = slip_y + yaw_rate * x
                 flag = flags[i, j]
                 u_x = kinematics[i, j, UX]
                 u_y = kinematics[i, j, UY]
@@ -860,12 +869,27 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                 if flag == OUT:
                     # entered during this step: only the time since it crossed the edge counts
                     if rolling_speed > 0.0:
-                        h = min(h_sub, max((lead_edge[j] - x) / rolling_speed, 0.0))
+                        h = min(h_sub, max((lead_edge[j] - x_step) / rolling_speed, 0.0))
                     elif rolling_speed < 0.0:
-                        h = min(h_sub, max((trail_edge[j] - x) / rolling_speed, 0.0))
+                        h = min(h_sub, max((trail_edge[j] - x_step) / rolling_speed, 0.0))
                     h = max(h, 1e-3 * h_sub)
+                    if h < h_sub:
+                        x = x_step + 0.5 * rolling_speed * h
+                        position = (x - grid_x0) / grid_dx
+                        k_low = int(np.floor(position))
+                        if k_low < 0 or k_low >= n_grid - 1:
+                            continue
+                        frac = position - k_low
+                        nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
+                                                    + frac * pressure_grid[k_low + 1, j])
+                        factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
+                            k_low + 1, j]
+                        if nominal <= 0.0:
+                            continue
+                        normal_force = nominal * area[j] / land_ratio
                     u_x = 0.0
                     u_y = 0.0
+                    base_y = slip_y + yaw_rate * x
                     v_x = base_x
                     v_y = base_y
                     pass_energy[i, j] = 0.0
@@ -875,7 +899,7 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                     viscous = viscous_row[j]
                 else:
                     m_h = mass[j] / h
-                    viscous = k_total * h + damping[j]
+                    viscous = 0.5 * k_total * h + damping[j]
                 admittance = m_h + viscous
                 drive_x = m_h * v_x - k_total * u_x + k_n * sum_x + viscous * base_x
                 drive_y = m_h * v_y - k_total * u_y + k_n * sum_y + viscous * base_y
@@ -928,9 +952,9 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                 rate_x = new_vx - base_x
                 rate_y = new_vy - base_y
                 rate2 = rate_x * rate_x + rate_y * rate_y
-                # what backward Euler dissipates on this brush in this step (bookkeeping)
-                numerical += 0.5 * k_total * h * h * rate2 + 0.5 * mass[j] * (
-                    (new_vx - v_x) ** 2 + (new_vy - v_y) ** 2)
+                # what the implicit velocity update dissipates on this brush in this step (the
+                # spring at mid-step stores its energy exactly): bookkeeping
+                numerical += 0.5 * mass[j] * ((new_vx - v_x) ** 2 + (new_vy - v_y) ** 2)
                 kinematics[i, j, UX] = u_x + h * rate_x
                 kinematics[i, j, UY] = u_y + h * rate_y
                 kinematics[i, j, VX] = new_vx
@@ -982,8 +1006,7 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
         rate_x = new_vx - base_x
         rate_y = new_vy - base_y
         rate2 = rate_x * rate_x + rate_y * rate_y
-        numerical += 0.5 * k_total_row[j] * h * h * rate2 + 0.5 * mass[j] * (
-            (new_vx - v_x) ** 2 + (new_vy - v_y) ** 2)
+        numerical += 0.5 * mass[j] * ((new_vx - v_x) ** 2 + (new_vy - v_y) ** 2)
         kinematics[i, j, UX] = slide[S_UX, b] + h * rate_x
         kinematics[i, j, UY] = slide[S_UY, b] + h * rate_y
         kinematics[i, j, VX] = new_vx

@@ -42,7 +42,7 @@ from parrt.kernels import (
 )
 from parrt.model import TyreModel, TyreState
 
-STEPS_PER_PITCH = 4  # default time resolution: four steps while a brush moves one pitch
+STEPS_PER_PITCH = 2  # default time resolution: two steps while a brush moves one pitch
 MAX_STEP = 2e-4  # s: at low speed the structure, not the pitch, limits the step
 
 
@@ -140,8 +140,8 @@ class SteadyResult:
         Frictional power, brush damper power, elastic energy released at the trailing edge per
         second, and power put in by the motion of the belt over the road [W].
     numerical_power : float
-        What the time integration dissipates (backward Euler's ``K|du|^2/2 + m|dv|^2/2``
-        per step), first order in the step [W].
+        What the time integration dissipates (the implicit velocity update's ``m|dv|^2/2``
+        per step) [W].
     wear_rate : float
         Mass loss rate [kg/s].
     sliding_fraction : float

@@ -26,7 +26,7 @@ from parrt.model import TyreModel
 from parrt.parameters import TyreParameters
 from parrt.rig import RigCondition, steady_state, step_response, time_step
 
-TABLE_STEPS_PER_PITCH = 2  # characterisation resolution: forces within ~1 % of the finer step
+TABLE_STEPS_PER_PITCH = 2  # characterisation resolution, the default step (parrt.rig)
 
 
 @dataclass(frozen=True)
@@ -223,9 +223,10 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
 
 
 #: Revision of what the rig measures for given parameters: part of the cache key, raised with
-#: every change of the model or its numerics that moves the table (2: camber reduction factor),
+#: every change of the model or its numerics that moves the table (2: camber reduction factor;
+#: 3: the brush spring at mid-step, two steps per pitch),
 #: so that no cached table of an older model is reused.
-TABLE_REVISION = 2
+TABLE_REVISION = 3
 
 
 def cache_directory() -> Path:

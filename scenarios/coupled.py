@@ -176,7 +176,7 @@ class WheelTyre:
 
     def tyre_steps(self, fz: float, spin: float, dt: float) -> int:
         """Steps of the tyre in ``dt`` [s]: the fewest whose length is at most the tyre's own
-        step (:func:`parrt.rig.time_step`: a quarter pitch of belt travel, at most
+        step (:func:`parrt.rig.time_step`: half a pitch of belt travel, at most
         ``MAX_STEP``) at load ``fz`` [N] and spin ``spin`` [rad/s]."""
         radius = self.rolling_radius(fz)
         rolling = abs(spin) * radius

@@ -535,10 +535,15 @@ class WindowCase:
         grid, fp = model.grid, self.footprint
         code, params = model.friction_code, model.friction_params
         n_y = grid.n_y
-        x = self.x_position[:, None] * np.ones(n_y)
-        nominal = self.nominal(self.x_position)
+        # the kernel takes a step's forces at the brushes' mid-step positions
+        x_mid = self.x_position + 0.5 * self.rolling * self.dt
+        x = x_mid[:, None] * np.ones(n_y)
+        nominal = self.nominal(x_mid)
         band = 2.0 * model.tyre.values["tread_depth"]
-        inner = ((x > fp.trail[None, :] + band + 1e-9) & (x < fp.lead[None, :] - band - 1e-9))
+        # away from the sub-stepped bands at both the end and the middle of the step
+        x_end = self.x_position[:, None]
+        inner = ((np.minimum(x, x_end) > fp.trail[None, :] + band + 1e-9)
+                 & (np.maximum(x, x_end) < fp.lead[None, :] - band - 1e-9))
         window_flags = self.flags[self.theta_index]
         candidates = inner & (nominal > 0.0) & (window_flags == kernels.IN)
         chosen = candidates & (rng.random(candidates.shape) < share)
@@ -563,15 +568,15 @@ class WindowCase:
         in_contact = (window_flags != kernels.OUT)[..., None]
         for _ in range(80):
             if self.coupling > 0.0:
-                # the kernel couples to the neighbours' predicted end-of-step deflections
-                predicted = np.where(in_contact, state[..., :2] + h * (state[..., 2:] - base),
-                                     0.0)
+                # the kernel couples to the neighbours' predicted mid-step deflections
+                predicted = np.where(in_contact,
+                                     state[..., :2] + 0.5 * h * (state[..., 2:] - base), 0.0)
                 sums, count = _neighbour_sums(predicted, self.theta_index, grid.n_theta)
             else:
                 sums, count = np.zeros_like(state[..., :2]), np.zeros(x.shape)
             k_total = (k + count * k_n)[..., None]
             m_h = (grid.mass[None, :] / h)[..., None]
-            viscous = k_total * h + grid.damping[None, :, None]
+            viscous = 0.5 * k_total * h + grid.damping[None, :, None]
             rest = m_h * state[..., 2:] + k_n[..., None] * sums + viscous * base
             state[..., :2] = np.where(chosen[..., None], (rest - target) / k_total,
                                       state[..., :2])

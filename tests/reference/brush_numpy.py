@@ -4,17 +4,23 @@ One step of the brushes in the patch window (``brush_layer_step``), vectorised o
 entries and rows. Per brush, as documented:
 
 * the tip (modal mass ``m``, shear spring ``K`` and damper ``c`` to its base, springs
-  ``coupling K`` to its four neighbours) is integrated by backward Euler; the neighbours'
-  deflections are predicted for the end of the step from its start (Jacobi with a predictor:
-  ``u + dt (v - v_base)`` at the neighbour's end position, zero for one out of contact), a
-  circumferential neighbour outside the window counting as undeformed;
+  ``coupling K`` to its four neighbours) moves at one velocity ``v'`` through the step:
+  ``m (v' - v) / h = -K u_mid + coupling K sum_mid - c (v' - v_base) + F`` with the spring
+  at mid-step, ``u_mid = u + h/2 (v' - v_base)``, and ``u`` advanced by ``h (v' - v_base)``;
+  the neighbours' deflections are predicted for mid-step from the step's start (Jacobi with
+  a predictor: ``u + dt/2 (v - v_base)`` at the neighbour's mid-step position, zero for one
+  out of contact), a circumferential neighbour outside the window counting as undeformed;
+* pressure, friction factor, base velocity and lever arms are taken at the brush's mid-step
+  (or mid-sub-step) position;
 * brushes within ``edge_band`` inside a row's edges, or within one step's travel outside them,
   take :data:`EDGE_SUBSTEPS` sub-steps at their own positions, earlier sub-steps further along
   the rolling direction;
-* a sub-step at zero footprint pressure releases a brush in contact (its elastic and vibration
-  energy is counted as exit energy) and skips one out of contact;
+* a sub-step at zero footprint pressure (at its mid position) releases a brush in contact
+  (its elastic and vibration energy is counted as exit energy) and skips one out of contact;
 * a brush out of contact that finds pressure enters undeformed, its tip moving with its base,
-  and is advanced only for the time since it crossed the edge (at least 1e-3 of the sub-step);
+  and is advanced only for the time since it crossed the edge (at least 1e-3 of the
+  sub-step), at the position half that time before the sub-step's end (skipped if the
+  pressure there is zero);
 * stick/slip is a return mapping: the force that keeps the tip stuck, ``drive``, is compared
   with ``mu_s F_n``; above it the tip slides along ``drive`` at the speed solving
   ``Y s + mu_d(p, s) F_n = |drive|``;
@@ -35,7 +41,7 @@ from tests.reference.wear_numpy import wear_mass_increment
 UX, UY, VX, VY = 0, 1, 2, 3
 N_KINEMATICS = 4
 OUT, IN = 0, 1
-EDGE_SUBSTEPS = 4
+EDGE_SUBSTEPS = 2
 ENTRY_MIN_FRACTION = 1e-3
 """An entering brush is advanced for at least this fraction of its sub-step."""
 
@@ -172,9 +178,10 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     length = per_row(contact_length)
     k_n = coupling * k
     if coupling > 0.0:
-        base_end = np.stack([slip_x - yaw_rate * y, slip_y + yaw_rate * x_end], axis=-1)
+        x_mid = x_end + 0.5 * rolling_speed * dt
+        base_mid = np.stack([slip_x - yaw_rate * y, slip_y + yaw_rate * x_mid], axis=-1)
         predicted = np.where((flag != OUT)[..., None],
-                             kin[..., :2] + dt * (kin[..., 2:] - base_end), 0.0)
+                             kin[..., :2] + 0.5 * dt * (kin[..., 2:] - base_mid), 0.0)
         neighbours, count = _neighbour_sums(predicted, theta_index, n_theta)
     else:
         neighbours, count = np.zeros((n_w, n_y, 2)), np.zeros(shape, dtype=np.int64)
@@ -194,34 +201,46 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
         active = sub < n_sub
         if not active.any():
             break
-        x = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
-        base_y = slip_y + yaw_rate * x
+        x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
+        x = x_step + 0.5 * rolling_speed * h_sub
         nominal = nominal_pressure(pressure_grid, grid_x0, grid_dx, pressure_scale, x, rows)
 
         leaving = active & (nominal <= 0.0) & (flag != OUT)
         if leaving.any():
             acc[TOTAL_EXIT_ENERGY] += release_energy(
-                kin[leaving], k[leaving], m[leaving], base_x[leaving], base_y[leaving]).sum()
+                kin[leaving], k[leaving], m[leaving], base_x[leaving],
+                slip_y + yaw_rate * x[leaving]).sum()
             kin[leaving] = 0.0
             energy[leaving] = 0.0
             flag[leaving] = OUT
+
+        # entering brushes count the time since they crossed the edge, from its middle
+        entering_all = active & (nominal > 0.0) & (flag == OUT)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if rolling_speed > 0.0:
+                since_edge = np.minimum(h_sub, np.maximum((lead - x_step) / rolling_speed, 0.0))
+            elif rolling_speed < 0.0:
+                since_edge = np.minimum(h_sub,
+                                        np.maximum((trail - x_step) / rolling_speed, 0.0))
+            else:
+                since_edge = h_sub
+        h_all = np.where(entering_all, np.maximum(since_edge, ENTRY_MIN_FRACTION * h_sub),
+                         h_sub)
+        partial = entering_all & (h_all < h_sub)
+        if partial.any():
+            x = np.where(partial, x_step + 0.5 * rolling_speed * h_all, x)
+            nominal = np.where(partial, nominal_pressure(pressure_grid, grid_x0, grid_dx,
+                                                         pressure_scale, x, rows), nominal)
 
         on = active & (nominal > 0.0)
         if not on.any():
             continue
         # the brushes in contact in this sub-step, as flat arrays
-        xs, bx, by = x[on], base_x[on], base_y[on]
+        xs, bx, by = x[on], base_x[on], slip_y + yaw_rate * x[on]
         normal = nominal[on] * a[on] / land_ratio
         entering = flag[on] == OUT
         state = kin[on]
-        hs = h_sub[on]
-        if rolling_speed > 0.0:
-            since_edge = np.minimum(hs, np.maximum((lead[on] - xs) / rolling_speed, 0.0))
-        elif rolling_speed < 0.0:
-            since_edge = np.minimum(hs, np.maximum((trail[on] - xs) / rolling_speed, 0.0))
-        else:
-            since_edge = hs
-        h = np.where(entering, np.maximum(since_edge, ENTRY_MIN_FRACTION * hs), hs)
+        h = h_all[on]
         ux = np.where(entering, 0.0, state[:, UX])
         uy = np.where(entering, 0.0, state[:, UY])
         vx = np.where(entering, bx, state[:, VX])
@@ -230,7 +249,7 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
 
         mj, kt, kn, cj = m[on], k_total[on], k_n[on], c[on]
         m_h = mj / h
-        viscous = kt * h + cj
+        viscous = 0.5 * kt * h + cj
         admittance = m_h + viscous
         drive_x = m_h * vx - kt * ux + kn * neighbours[on][:, 0] + viscous * bx
         drive_y = m_h * vy - kt * uy + kn * neighbours[on][:, 1] + viscous * by
@@ -258,7 +277,7 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
         rate_x, rate_y = new_vx - bx, new_vy - by
         rate2 = rate_x ** 2 + rate_y ** 2
         acc[TOTAL_NUMERICAL_POWER] += np.sum(
-            0.5 * kt * h ** 2 * rate2 + 0.5 * mj * ((new_vx - vx) ** 2 + (new_vy - vy) ** 2))
+            0.5 * mj * ((new_vx - vx) ** 2 + (new_vy - vy) ** 2))
         kin[on] = np.column_stack([ux + h * rate_x, uy + h * rate_y, new_vx, new_vy])
         flag[on] = IN
         pass_e = pass_e + power * h
