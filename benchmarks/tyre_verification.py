@@ -77,6 +77,17 @@ def energy_and_step() -> None:
           f"{coarse.fy:.1f} -> {fine.fy:.1f} N ({fine.fy / coarse.fy - 1:+.3%}), wear rate "
           f"{coarse.wear_rate * 1e6:.4f} -> {fine.wear_rate * 1e6:.4f} mg/s "
           f"({fine.wear_rate / coarse.wear_rate - 1:+.3%})")
+    print("\nstep convergence at 3 deg (the edge band scales with the step, as by default)")
+    print("steps_per_pitch  dt_us      Fy_N  change   wear_mg/s  change")
+    previous = None
+    for steps in (2, 4, 8, 16):
+        dt = time_step(model, condition, steps)
+        r = steady_state(model, condition, dt=dt)
+        line = f"{steps:15d} {dt * 1e6:6.1f} {r.fy:9.1f} {{}} {r.wear_rate * 1e6:10.4f} {{}}"
+        changes = ("       ", "       ") if previous is None else (
+            f"{r.fy / previous.fy - 1:+7.3%}", f"{r.wear_rate / previous.wear_rate - 1:+7.3%}")
+        print(line.format(*changes))
+        previous = r
 
 
 def envelopes() -> None:

@@ -449,6 +449,27 @@ def release_brush(kinematics, flags, pass_energy, i, j, k, mass, base_x, base_y)
 
 
 @njit(cache=True, error_model="numpy")
+def end_velocity(sticks, step_vx, step_vy, start_vx, start_vy, base_x, base_y, mass):
+    """Tip velocity at the end of a step [m/s] and the kinetic energy the update loses [J].
+
+    A sticking tip ends at rest (its inertia by backward Euler: it loses ``m|v0|^2/2``). A
+    sliding one moves at the mean of its start and end velocities through the step (the
+    trapezoidal rule, which keeps the kinetic energy relative to the base exactly); should
+    that end velocity point against the step's, the tip has stopped within the step, and
+    it ends at rest.
+    """
+    if sticks:
+        return 0.0, 0.0, 0.5 * mass * (start_vx * start_vx + start_vy * start_vy)
+    end_vx = 2.0 * step_vx - start_vx
+    end_vy = 2.0 * step_vy - start_vy
+    if end_vx * step_vx + end_vy * step_vy > 0.0:
+        return end_vx, end_vy, 0.0
+    lost = 0.5 * mass * ((end_vx - base_x) ** 2 + (end_vy - base_y) ** 2
+                         - base_x * base_x - base_y * base_y)
+    return 0.0, 0.0, lost
+
+
+@njit(cache=True, error_model="numpy")
 def nominal_pressure(pressure_grid, grid_x0, grid_dx, pressure_scale, x, j):
     """Footprint pressure at abscissa x in row j, linearly interpolated [Pa]."""
     position = (x - grid_x0) / grid_dx
@@ -630,15 +651,17 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
                      land_ratio, old, totals):
     """Advance every brush in the patch window by one step and sum the contact forces.
 
-    Each brush tip (modal mass, shear spring and damper to its base, springs to its neighbours)
-    moves at one velocity through the step, found implicitly: backward Euler for its inertia
-    and damper, L-stable for these stiff, light, overdamped elements, and the trapezoidal rule
-    for its spring, which acts with the mean of the start and end deflections. Everything the
+    Each brush tip (modal mass, shear spring and damper to its base, springs to its neighbours;
+    a nearly critically damped oscillator whose period, about 1 ms, is only a few steps) moves
+    at one velocity through the step, found implicitly by the trapezoidal rule: its spring
+    acts with the mean of the start and end deflections, and a sliding tip's step velocity is
+    the mean of its start and end velocities. A sticking tip is at rest through the step, its
+    inertia taken by backward Euler (a tip caught by friction stops at once). Everything the
     step's forces depend on (footprint pressure, friction limit, base velocity, lever arms) is
-    taken at the brush's position at mid-step. The update is second order in the step where
-    the brush sticks or slides (the slow motion that forces and wear come from), stores the
-    elastic energy exactly and dissipates only ``m|dv|^2/2`` per step, reported as numerical
-    power so that the energy balance closes. Neighbour coupling is implicit in the brush's own
+    taken at the brush's position at mid-step. The update is second order in the step, stores
+    the elastic and (sliding) kinetic energy exactly, and loses only the kinetic energy of
+    tips that friction catches (:func:`end_velocity`), reported as numerical power so that
+    the energy balance closes. Neighbour coupling is implicit in the brush's own
     deflection and explicit in its neighbours' (Jacobi), taken at mid-step as predicted from
     the step's start, ``u + dt/2 (v - v_base)``. Brushes near the patch edges, within
     ``edge_band`` inside a row's leading or trailing edge, are advanced in ``EDGE_SUBSTEPS``
@@ -909,6 +932,13 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                 limit = static_coefficient(friction_code, friction_params, factor) * normal_force
                 sticks = drive2 <= limit * limit
                 drive = 0.0 if sticks else np.sqrt(drive2)
+                if not sticks:
+                    # sliding, the inertia too goes by the trapezoidal rule: the step's
+                    # velocity is the mean of its start and end velocities
+                    drive_x += m_h * v_x
+                    drive_y += m_h * v_y
+                    admittance += m_h
+                    drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
                 if not sticks and n_sub == 1:
                     # a whole step's slide: solved with the others after this loop
                     slide_index[n_slide, 0] = i
@@ -952,13 +982,13 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                 rate_x = new_vx - base_x
                 rate_y = new_vy - base_y
                 rate2 = rate_x * rate_x + rate_y * rate_y
-                # what the implicit velocity update dissipates on this brush in this step (the
-                # spring at mid-step stores its energy exactly): bookkeeping
-                numerical += 0.5 * mass[j] * ((new_vx - v_x) ** 2 + (new_vy - v_y) ** 2)
+                end_vx, end_vy, lost_kinetic = end_velocity(sticks, new_vx, new_vy, v_x, v_y,
+                                                            base_x, base_y, mass[j])
+                numerical += lost_kinetic
                 kinematics[i, j, UX] = u_x + h * rate_x
                 kinematics[i, j, UY] = u_y + h * rate_y
-                kinematics[i, j, VX] = new_vx
-                kinematics[i, j, VY] = new_vy
+                kinematics[i, j, VX] = end_vx
+                kinematics[i, j, VY] = end_vy
                 flags[i, j] = IN
                 pass_energy[i, j] += power * h
                 dm = 0.0
@@ -1006,11 +1036,13 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
         rate_x = new_vx - base_x
         rate_y = new_vy - base_y
         rate2 = rate_x * rate_x + rate_y * rate_y
-        numerical += 0.5 * mass[j] * ((new_vx - v_x) ** 2 + (new_vy - v_y) ** 2)
+        end_vx, end_vy, lost_kinetic = end_velocity(False, new_vx, new_vy, v_x, v_y, base_x,
+                                                    base_y, mass[j])
+        numerical += lost_kinetic
         kinematics[i, j, UX] = slide[S_UX, b] + h * rate_x
         kinematics[i, j, UY] = slide[S_UY, b] + h * rate_y
-        kinematics[i, j, VX] = new_vx
-        kinematics[i, j, VY] = new_vy
+        kinematics[i, j, VX] = end_vx
+        kinematics[i, j, VY] = end_vy
         flags[i, j] = IN
         pass_energy[i, j] += power * h
         dm = 0.0

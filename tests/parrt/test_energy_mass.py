@@ -51,7 +51,8 @@ def test_flexible_tyre_dissipates_the_power_of_its_drag(model, degrees):
 
 
 def test_bookkeeping_is_exact_with_independent_brushes(reference_tyre):
-    """Without neighbour coupling, backward Euler's energy identity holds to round-off."""
+    """Without neighbour coupling the update's energy identity holds to round-off: the spring
+    at mid-step stores exactly what it is given, and the implicit velocity dissipates m|dv|^2/2."""
     model = TyreModel(reference_tyre.replace(neighbour_coupling=0.0), rows=8)
     result = steady_state(model, RigCondition(SPEED, math.radians(2.0), 0.0, 0.0, FZ),
                           rigid=True)

@@ -527,10 +527,11 @@ class WindowCase:
         self.pass_energy[self.theta_index] = rng.uniform(0.0, 0.5, (n_w, n_y))
 
     def tune_near_limit(self, share: float = 0.5) -> None:
-        """Set the deflections of a share of the brushes in contact away from the edge bands so
-        that their force to stick is ``(1 -/+ 10**U(-9, -3)) mu_s F_n``: half stick by a hair,
-        half slide by a hair. Coupling makes each drive depend on the neighbours' deflections:
-        the targets are met by fixed-point iteration (5 % coupling contracts fast)."""
+        """Set the deflections of a share of the brushes in contact away from the edge bands, at
+        rest, so that their force to stick is ``(1 -/+ 10**U(-9, -3)) mu_s F_n``: half stick by
+        a hair, half slide by a hair. Coupling makes each drive depend on the neighbours'
+        deflections: the targets are met by fixed-point iteration (5 % coupling contracts
+        fast)."""
         model, rng = self.model, self.rng
         grid, fp = model.grid, self.footprint
         code, params = model.friction_code, model.friction_params
@@ -565,6 +566,8 @@ class WindowCase:
                          slip_y + yaw_rate * x], -1)
         h = self.dt
         state = self.kinematics[self.theta_index]
+        # stuck at the start of the step (a sliding tip's drive adds its own momentum)
+        state[..., 2:] = np.where(chosen[..., None], 0.0, state[..., 2:])
         in_contact = (window_flags != kernels.OUT)[..., None]
         for _ in range(80):
             if self.coupling > 0.0:
@@ -692,9 +695,10 @@ def test_brush_layer_step(tyre, friction, wear, coupling):
             band = 2.0 * model.tyre.values["tread_depth"]
             edge += int(np.sum((np.abs(x - fp.lead[None, :]) < band)
                                | (np.abs(x - fp.trail[None, :]) < band)))
-            counts = stick_slip_counts(state_k[0], state_k[1], case.theta_index)
-            stick += counts[0]
-            slide += counts[1]
+            # brush-steps that stuck and slid, from the kernel's own counts (a sliding tip
+            # caught within its step ends at rest without having stuck)
+            stick += totals_k[kernels.TOTAL_CONTACT] - totals_k[kernels.TOTAL_SLIDING]
+            slide += totals_k[kernels.TOTAL_SLIDING]
             if step == 0 and case.targets:
                 # the tuned brushes stick a hair below the limit and slide a hair above it
                 window_v = state_k[0][case.theta_index][..., 2:]
@@ -830,6 +834,8 @@ def test_advance_tyre(tyre, friction, wear, rigid, coupling):
     stick, slide = stick_slip_counts(state_k.kinematics, state_k.flags, theta)
     assert slide > 5
     if friction == "huemer":
-        assert stick == 0
+        # Huemer's mu vanishes at zero speed: every brush in contact slides (a tip that
+        # friction catches within a step ends it at rest without sticking)
+        assert np.array_equal(sliding, contact)
     else:
         assert stick > 5 and np.all(sliding[5:] < contact[5:])

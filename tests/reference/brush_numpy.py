@@ -5,8 +5,10 @@ entries and rows. Per brush, as documented:
 
 * the tip (modal mass ``m``, shear spring ``K`` and damper ``c`` to its base, springs
   ``coupling K`` to its four neighbours) moves at one velocity ``v'`` through the step:
-  ``m (v' - v) / h = -K u_mid + coupling K sum_mid - c (v' - v_base) + F`` with the spring
-  at mid-step, ``u_mid = u + h/2 (v' - v_base)``, and ``u`` advanced by ``h (v' - v_base)``;
+  ``m (v' - v) / h = -K u_mid + coupling K sum_mid - c (v' - v_base) + F`` for a stuck
+  tip (``v' = 0``, it ends at rest), ``2 m (v' - v) / h = ...`` for a sliding one, whose
+  end velocity is ``2 v' - v`` (at rest if that points against ``v'``), with the spring at
+  mid-step, ``u_mid = u + h/2 (v' - v_base)``, and ``u`` advanced by ``h (v' - v_base)``;
   the neighbours' deflections are predicted for mid-step from the step's start (Jacobi with
   a predictor: ``u + dt/2 (v - v_base)`` at the neighbour's mid-step position, zero for one
   out of contact), a circumferential neighbour outside the window counting as undeformed;
@@ -22,8 +24,8 @@ entries and rows. Per brush, as documented:
   sub-step), at the position half that time before the sub-step's end (skipped if the
   pressure there is zero);
 * stick/slip is a return mapping: the force that keeps the tip stuck, ``drive``, is compared
-  with ``mu_s F_n``; above it the tip slides along ``drive`` at the speed solving
-  ``Y s + mu_d(p, s) F_n = |drive|``;
+  with ``mu_s F_n``; above it the tip slides along the sliding drive (``drive + m v / h``,
+  admittance ``Y + m / h``) at the speed solving ``Y s + mu_d(p, s) F_n = |drive|``;
 * the frictional energy of the pass and the wear are accumulated, and the totals (forces,
   moments about the contact centre, powers, counts) are time averages over the step.
 
@@ -257,6 +259,11 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
         factor = nominal_pressure(factor_grid, grid_x0, grid_dx, 1.0, xs, rows[on])
         limit = static_coefficient(friction_code, friction_params, factor) * normal
         slide = drive > limit
+        # a sliding tip's inertia by the trapezoidal rule
+        drive_x = np.where(slide, drive_x + m_h * vx, drive_x)
+        drive_y = np.where(slide, drive_y + m_h * vy, drive_y)
+        admittance = np.where(slide, admittance + m_h, admittance)
+        drive = np.where(slide, np.hypot(drive_x, drive_y), drive)
 
         speed = np.zeros(drive.shape)
         mu = np.zeros(drive.shape)
@@ -276,9 +283,15 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
 
         rate_x, rate_y = new_vx - bx, new_vy - by
         rate2 = rate_x ** 2 + rate_y ** 2
-        acc[TOTAL_NUMERICAL_POWER] += np.sum(
-            0.5 * mj * ((new_vx - vx) ** 2 + (new_vy - vy) ** 2))
-        kin[on] = np.column_stack([ux + h * rate_x, uy + h * rate_y, new_vx, new_vy])
+        end_x, end_y = 2.0 * new_vx - vx, 2.0 * new_vy - vy
+        moving = slide & (end_x * new_vx + end_y * new_vy > 0.0)
+        caught = slide & ~moving
+        lost_kinetic = np.where(
+            slide, 0.0, 0.5 * mj * (vx ** 2 + vy ** 2)) + np.where(
+            caught, 0.5 * mj * ((end_x - bx) ** 2 + (end_y - by) ** 2 - bx ** 2 - by ** 2), 0.0)
+        end_x, end_y = np.where(moving, end_x, 0.0), np.where(moving, end_y, 0.0)
+        acc[TOTAL_NUMERICAL_POWER] += np.sum(lost_kinetic)
+        kin[on] = np.column_stack([ux + h * rate_x, uy + h * rate_y, end_x, end_y])
         flag[on] = IN
         pass_e = pass_e + power * h
         energy[on] = pass_e
