@@ -224,9 +224,10 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
 
 #: Revision of what the rig measures for given parameters: part of the cache key, raised with
 #: every change of the model or its numerics that moves the table (2: camber reduction factor;
-#: 3: the brush spring at mid-step, two steps per pitch),
+#: 3: the brush spring at mid-step, two steps per pitch; 4: a sliding tip's inertia by the
+#: trapezoidal rule),
 #: so that no cached table of an older model is reused.
-TABLE_REVISION = 3
+TABLE_REVISION = 4
 
 
 def cache_directory() -> Path:

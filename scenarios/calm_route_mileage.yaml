@@ -6,8 +6,8 @@
 #   parrt run scenarios/calm_route_mileage.yaml -o out/calm_mileage
 #
 # The front tyres, which wear most, on a 10 mm x 12-row brush grid (the lap's 2.5 km take
-# about a minute of a core per wheel there); an update every 500 km, 8 laps per wheel in all
-# (13 min on a shared two-core machine). Halving the interval to 250 km changes the final
+# under a minute of a core per wheel there); an update every 500 km, 8 laps per wheel in all
+# (5 min on the two-core machine). Halving the interval to 250 km changes the final
 # masses by under 0.3 % and the profiles by under 0.7 % of the deepest row (docs/wear.md,
 # Long mileage).
 # Paths are relative to this file.

@@ -7,14 +7,14 @@
 # 40 km, not the 4000 km of the paper's first wear measurement (seed 002, section 5): that was
 # the CISA road course (scenarios/calm_route_mileage.yaml drives 4000 km of calm roads); the
 # ideal track is a lap near the car's limits (5.5-6.7 m/s^2), on which a front tyre loses
-# about 8 g/km, so its deepest row would reach the legal 1.6 mm after some 135 km. 40 km
-# wears it 1.4-1.9 mm deep, where the feedback has something to show.
+# about 8 g/km, so its deepest row would reach the legal 1.6 mm after some 130 km. 40 km
+# wears it 1.6-2.0 mm deep, where the feedback has something to show.
 #
 # Each interval after the first replays the lap's 74 s hub history on every wheel's worn tyre:
-# at the reference 5 mm x 20-row grid that is 2.5 min of a core per wheel and lap, so the
-# brush grid is coarsened to 10 mm x 12 rows (51 s; its lap loses 10 % (LF) and 8 % (RF) less
+# at the reference 5 mm x 20-row grid that is about a minute of a core per wheel and lap, so
+# the brush grid is coarsened to 10 mm x 12 rows (its lap loses 0.5 % (LF) and 1.3 % (RF) more
 # mass than the reference grid's), and only the front tyres, which wear most, are mapped.
-# With a 4 km interval the run simulates 10 laps per wheel (about 11 min on a shared two-core
+# With a 4 km interval the run simulates 10 laps per wheel (about 6 min on the two-core
 # machine; docs/wear.md, Long mileage).
 # Paths are relative to this file.
 name: ideal track, 40 km, footprint feedback
