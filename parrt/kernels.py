@@ -470,6 +470,21 @@ def end_velocity(sticks, step_vx, step_vy, start_vx, start_vy, base_x, base_y, m
 
 
 @njit(cache=True, error_model="numpy")
+def row_values(pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, x, j):
+    """Footprint pressure [Pa] and friction factor [-] at abscissa x in row j, linearly
+    interpolated; zero outside the footprint grid. (The brush loop interpolates inline: a
+    call with arrays costs it reference counts; entering brushes, a few per step, use this.)"""
+    position = (x - grid_x0) / grid_dx
+    k_low = int(np.floor(position))
+    if k_low < 0 or k_low >= pressure_grid.shape[0] - 1:
+        return 0.0, 0.0
+    frac = position - k_low
+    return (pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
+                              + frac * pressure_grid[k_low + 1, j]),
+            (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[k_low + 1, j])
+
+
+@njit(cache=True, error_model="numpy")
 def nominal_pressure(pressure_grid, grid_x0, grid_dx, pressure_scale, x, j):
     """Footprint pressure at abscissa x in row j, linearly interpolated [Pa]."""
     position = (x - grid_x0) / grid_dx
@@ -898,15 +913,8 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                     h = max(h, 1e-3 * h_sub)
                     if h < h_sub:
                         x = x_step + 0.5 * rolling_speed * h
-                        position = (x - grid_x0) / grid_dx
-                        k_low = int(np.floor(position))
-                        if k_low < 0 or k_low >= n_grid - 1:
-                            continue
-                        frac = position - k_low
-                        nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
-                                                    + frac * pressure_grid[k_low + 1, j])
-                        factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
-                            k_low + 1, j]
+                        nominal, factor = row_values(pressure_grid, factor_grid, grid_x0,
+                                                     grid_dx, pressure_scale, x, j)
                         if nominal <= 0.0:
                             continue
                         normal_force = nominal * area[j] / land_ratio
