@@ -918,9 +918,9 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                         if nominal <= 0.0:
                             continue
                         normal_force = nominal * area[j] / land_ratio
+                        base_y = slip_y + yaw_rate * x
                     u_x = 0.0
                     u_y = 0.0
-                    base_y = slip_y + yaw_rate * x
                     v_x = base_x
                     v_y = base_y
                     pass_energy[i, j] = 0.0
@@ -939,7 +939,7 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                 drive2 = drive_x * drive_x + drive_y * drive_y
                 limit = static_coefficient(friction_code, friction_params, factor) * normal_force
                 sticks = drive2 <= limit * limit
-                drive = 0.0 if sticks else np.sqrt(drive2)
+                drive = 0.0
                 if not sticks:
                     # sliding, the inertia too goes by the trapezoidal rule: the step's
                     # velocity is the mean of its start and end velocities

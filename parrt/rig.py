@@ -140,8 +140,8 @@ class SteadyResult:
         Frictional power, brush damper power, elastic energy released at the trailing edge per
         second, and power put in by the motion of the belt over the road [W].
     numerical_power : float
-        What the time integration dissipates (the implicit velocity update's ``m|dv|^2/2``
-        per step) [W].
+        What the time integration dissipates: the kinetic energy of the brush tips friction
+        catches (:func:`parrt.kernels.end_velocity`) [W].
     wear_rate : float
         Mass loss rate [kg/s].
     sliding_fraction : float

@@ -26,8 +26,6 @@ from parrt.model import TyreModel
 from parrt.parameters import TyreParameters
 from parrt.rig import RigCondition, steady_state, step_response, time_step
 
-TABLE_STEPS_PER_PITCH = 2  # characterisation resolution, the default step (parrt.rig)
-
 
 @dataclass(frozen=True)
 class TableGrid:
@@ -106,7 +104,7 @@ def characterise_camber(tyre: TyreParameters, grid: TableGrid, fz: float, camber
             if camber == 0.0 and alpha < 0.0:
                 continue
             condition = RigCondition(grid.speed, float(alpha), float(kappa), float(camber), fz)
-            dt = time_step(model, condition, TABLE_STEPS_PER_PITCH)
+            dt = time_step(model, condition)
             result = steady_state(model, condition, state=state, dt=dt, tolerance=2e-5)
             if not result.converged:
                 raise FloatingPointError(
