@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from parrt import kernels
+from parrt.footprint import Footprint
 from parrt.inputs import InputError
 from parrt.kernels import (
     N_STRUCTURE,
@@ -204,6 +205,57 @@ def edge_band(model: TyreModel, travel: float) -> float:
     return min(2.0 * model.tyre.values["tread_depth"], kernels.EDGE_SUBSTEPS * abs(travel))
 
 
+def advance_brushes(kernel, model: TyreModel, state: TyreState, footprint: Footprint,
+                    factor: np.ndarray,
+                    pressure_scale: float, radius: float, n_steps: int, dt: float,
+                    hub_vx: float, hub_vy: float, spin: float, tilt: float, rigid: bool,
+                    matrices: tuple[np.ndarray, ...], totals: np.ndarray,
+                    states: np.ndarray) -> None:
+    """Run ``n_steps`` of the time-stepping kernel on the tyre's grid, laws and footprint.
+
+    Parameters
+    ----------
+    kernel
+        :func:`parrt.kernels.advance_tyre` or its numpy twin.
+    model, state
+        The tyre and its state (updated).
+    footprint, factor
+        The footprint (:meth:`parrt.model.TyreModel.footprint`) and its friction factor grid.
+    pressure_scale
+        Load over the footprint's load [-].
+    radius
+        Rolling radius [m]; the brushes' road area shrinks with it (``patch_compression``).
+    n_steps, dt
+        Steps and step [s].
+    hub_vx, hub_vy
+        Contact velocity of the hub in the wheel frame [m/s].
+    spin
+        Wheel spin [rad/s].
+    tilt
+        Inclination of the ring to the road [rad] (camber plus the ring's own tilt).
+    rigid
+        Hold the carcass rigid.
+    matrices
+        :meth:`parrt.model.TyreModel.stepping_matrices` for the step.
+    totals, states
+        Out: brush totals and carcass states per step, ``(n_steps, N_TOTALS)`` and
+        ``(n_steps, N_STRUCTURE)``.
+    """
+    grid = model.grid
+    values = model.tyre.values
+    kernel(
+        n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
+        state.wear_mass, grid.y_centres, footprint.pressure, factor, footprint.x0,
+        footprint.dx, pressure_scale, footprint.lead, footprint.trail, footprint.length,
+        edge_band(model, spin * radius * dt), grid.mass, grid.stiffness, grid.damping,
+        grid.area * (radius / values["unloaded_radius"]), grid.width,
+        values["neighbour_coupling"], model.friction_code, model.friction_params,
+        model.friction_table, model.wear_code, model.wear_params, model.rho,
+        values["land_ratio"], -footprint.x0, radius, hub_vx, hub_vy, spin,
+        model.camber_yaw_rate(spin, tilt), rigid, state.displacement, state.velocity,
+        state.acceleration, *matrices, totals, states)
+
+
 def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_steps: int,
              dt: float, rigid: bool, ring_tilt: float,
              kernel=kernels.advance_tyre, footprint_fz: float | None = None,
@@ -213,27 +265,15 @@ def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_step
     footprint_fz = condition.fz if footprint_fz is None else footprint_fz
     footprint = model.footprint(footprint_fz, round(condition.camber + ring_tilt, 4))
     pressure_scale = condition.fz / footprint_fz
-    grid = model.grid
     radius = model.rolling_radius(condition.fz)
     spin = condition.spin(radius) if spin is None else spin
     hub_vx, hub_vy = condition.hub_velocity
     totals = np.zeros((n_steps, N_TOTALS))
     states = np.zeros((n_steps, N_STRUCTURE))
-    kernel(
-        n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
-        state.wear_mass, grid.y_centres, footprint.pressure,
-        model.factor_grid(footprint), footprint.x0,
-        footprint.dx, pressure_scale, footprint.lead, footprint.trail, footprint.length,
-        edge_band(model, spin * radius * dt), grid.mass,
-        grid.stiffness, grid.damping, grid.area * model.patch_compression(condition.fz),
-        grid.width,
-        model.tyre.values["neighbour_coupling"], model.friction_code, model.friction_params,
-        model.friction_table, model.wear_code, model.wear_params, model.rho,
-        model.tyre.values["land_ratio"],
-        -footprint.x0, radius, hub_vx, hub_vy, spin,
-        model.camber_yaw_rate(spin, condition.camber + ring_tilt), rigid,
-        state.displacement, state.velocity, state.acceleration,
-        *model.stepping_matrices(condition.fz, spin, dt), totals, states)
+    advance_brushes(kernel, model, state, footprint, model.factor_grid(footprint),
+                    pressure_scale, radius, n_steps, dt, hub_vx, hub_vy, spin,
+                    condition.camber + ring_tilt, rigid,
+                    model.stepping_matrices(condition.fz, spin, dt), totals, states)
     _check_finite(totals, condition)
     return totals, states
 

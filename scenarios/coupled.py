@@ -41,7 +41,7 @@ from parrt.kernels import (
 )
 from parrt.model import TyreModel, TyreState
 from parrt.parameters import TyreParameters
-from parrt.rig import MAX_STEP, STEPS_PER_PITCH, edge_band
+from parrt.rig import MAX_STEP, STEPS_PER_PITCH, advance_brushes
 from parrt.ring import longitudinal_stiffness
 from parrt.simulate import LOAD_STEP, HubHistory, history_dataset, slip_stiffness_estimate
 from vehicle import kernels as vk
@@ -73,13 +73,9 @@ class WheelTyre:
     def __init__(self, model: TyreModel) -> None:
         self.model = model
         self.state = model.new_state()
-        values = model.tyre.values
-        self.unloaded_radius = values["unloaded_radius"]
         # the rolling radius falls linearly with the load (TyreModel.rolling_radius)
         self.free_radius = model.rolling_radius(0.0)
         self.radius_per_load = self.free_radius - model.rolling_radius(1.0)
-        self.coupling = values["neighbour_coupling"]
-        self.land_ratio = values["land_ratio"]
         self.pitch_angle = 2.0 * math.pi / model.grid.n_theta
         self._slopes: dict[float, tuple[float, float, float]] = {}
         self._totals = np.zeros((0, N_TOTALS))
@@ -128,24 +124,15 @@ class WheelTyre:
         between = _time.perf_counter()
         matrices = model.stepping_matrices(footprint_fz, SPIN_STEP * round(spin / SPIN_STEP),
                                            step)
-        grid = model.grid
         if self._totals.shape[0] < n_steps:
             self._totals = np.zeros((n_steps, N_TOTALS))
             self._structure = np.zeros((n_steps, N_STRUCTURE))
         totals = self._totals[:n_steps]
         structure = self._structure[:n_steps]
         started = _time.perf_counter()
-        kernels.advance_tyre(
-            n_steps, step, state.rotation, state.kinematics, state.flags, state.pass_energy,
-            state.wear_mass, grid.y_centres, footprint.pressure, factor, footprint.x0,
-            footprint.dx, fz / footprint_fz, footprint.lead, footprint.trail, footprint.length,
-            edge_band(model, spin * radius * step), grid.mass, grid.stiffness, grid.damping,
-            grid.area * (radius / self.unloaded_radius), grid.width, self.coupling,
-            model.friction_code, model.friction_params, model.friction_table, model.wear_code,
-            model.wear_params, model.rho, self.land_ratio, -footprint.x0, radius, vx, vy,
-            spin, model.camber_yaw_rate(spin, tilt), False, state.displacement, state.velocity,
-            state.acceleration,
-            *matrices, totals, structure)
+        advance_brushes(kernels.advance_tyre, model, state, footprint, factor,
+                        fz / footprint_fz, radius, n_steps, step, vx, vy, spin, tilt, False,
+                        matrices, totals, structure)
         finished = _time.perf_counter()
         times.footprints += between - clock
         times.structure += started - between
