@@ -128,8 +128,8 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
     from scenarios.drive_command import load_drive_scenario
     from scenarios.mileage_run import mileage_plan, run_mileage
     from wearmaps.datasets import results_dataset, with_mileage
-    from wearmaps.maps import depth_rate, transverse_profile, wear_depth
-    from wearmaps.report import summary_row, write_report
+    from wearmaps.maps import depth_rate, left_curve_share, transverse_profile, wear_depth
+    from wearmaps.report import summary_row, wheel_order_note, write_report
 
     scenario = load_run_scenario(file)
     pieces = load_drive_scenario(scenario["drive"], workers=workers)
@@ -169,6 +169,8 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
                     f"implies {lap.summary['nominal_lap_time_s']} s",
         "note_not_drivable": ", ".join(lap.summary["sections_not_drivable"]) or "none",
         "note_ratios": ", ".join(f"{w} {r:.2f}" for w, r in zip(wheels, ratios, strict=True)),
+        "note_wheel_order": wheel_order_note(wheels, rates, left_curve_share(
+            vehicle_run["ay"].values, vehicle_run["distance"].values)),
     }
     results = results_dataset(wheels, grid.theta, grid.y_centres, wear_mass, depth,
                               transverse_profile(depth), sections, section_mass, rates, distance,

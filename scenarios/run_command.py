@@ -35,6 +35,7 @@ def run(scenario: Path = typer.Argument(..., help="wear scenario YAML"),
     for row in rows:
         view.add_row(*row.values())
     Console().print(view)
+    typer.echo(results.attrs["note_wheel_order"])
     if "mileage_mass" in results:
         from wearmaps.report import mileage_rows
 

@@ -63,3 +63,24 @@ def mass_by_section(wear_rate: np.ndarray, chunk: float, section_of_chunk: np.nd
     """
     return np.bincount(np.asarray(section_of_chunk, dtype=int),
                        weights=np.asarray(wear_rate) * chunk, minlength=n_sections)
+
+
+def left_curve_share(lateral_acceleration: np.ndarray, distance: np.ndarray) -> float:
+    """Share of the lateral acceleration over distance, ``int |ay| ds``, in left-hand curves [-].
+
+    Above one half the left-hand curves dominate and the right-hand tyres are the outer ones
+    (seed 002, Fig. 4: the outer front tyre of the dominant direction wears most).
+
+    Parameters
+    ----------
+    lateral_acceleration
+        Lateral acceleration of the car, positive to the left (ISO 8855) [m/s2].
+    distance
+        Distance travelled at the same samples, increasing [m].
+    """
+    ay = np.asarray(lateral_acceleration, dtype=float)
+    ds = np.gradient(np.asarray(distance, dtype=float))
+    total = np.sum(np.abs(ay) * ds)
+    if not total > 0.0:
+        return 0.5
+    return float(np.sum(np.where(ay > 0.0, ay, 0.0) * ds) / total)

@@ -147,6 +147,40 @@ def _table(rows: list[dict]) -> str:
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
+def wheel_order_note(wheels: list[str], rates: np.ndarray, left_share: float) -> str:
+    """The report's sentence on which tyre wears most, against the curve direction.
+
+    Parameters
+    ----------
+    wheels
+        Wheel labels (some of LF, RF, LR, RR).
+    rates
+        Their depth rates [mm/1000 km].
+    left_share
+        :func:`wearmaps.maps.left_curve_share` of the run [-].
+    """
+    rates = np.asarray(rates, dtype=float)
+    ratio = dict(zip(wheels, rates / rates.max(), strict=True))
+    most = wheels[int(np.argmax(rates))]
+    side = "left" if left_share >= 0.5 else "right"
+    share = left_share if side == "left" else 1.0 - left_share
+    text = (f"{side}-hand curves carry {100 * share:.0f} % of the lateral acceleration over "
+            f"distance; {most} wears most")
+    outer = "RF" if side == "left" else "LF"
+    if outer in ratio:
+        text += (f"; the outer front of those curves, {outer}, is at {ratio[outer]:.2f} of it")
+    fronts = [w for w in ("LF", "RF") if w in ratio]
+    rears = [w for w in ("LR", "RR") if w in ratio]
+    if fronts and rears:
+        lowest_front = min(ratio[w] for w in fronts)
+        highest_rear = max(ratio[w] for w in rears)
+        relation = ("every front wears more than every rear" if lowest_front > highest_rear
+                    else "a rear wears at least as much as a front")
+        text += (f"; {relation} (least worn front {lowest_front:.2f}, most worn rear "
+                 f"{highest_rear:.2f})")
+    return text
+
+
 def summary_row(wheel: str, wear_mass: np.ndarray, distance: float, rate: float,
                 ratio: float, fy_difference: np.ndarray | None) -> dict[str, str]:
     """One wheel's line of the report's summary table.

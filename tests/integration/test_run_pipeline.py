@@ -46,3 +46,8 @@ def test_right_hand_curve_wears_the_outer_left_front_most(run_dir):
     mass = results["wear_mass"].sum(("theta", "y")).to_series()
     assert mass["LF"] == mass.max()
     assert mass["LF"] + mass["RF"] > mass["LR"] + mass["RR"]
+    # the report says so, naming the curve direction from the car's own lateral acceleration
+    note = results.attrs["note_wheel_order"]
+    assert note.startswith("right-hand curves carry")
+    assert "LF wears most; the outer front of those curves, LF, is at 1.00 of it" in note
+    assert note in (run_dir / "report.html").read_text()
