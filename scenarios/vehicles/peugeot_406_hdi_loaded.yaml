@@ -37,12 +37,12 @@ suspension:
   damping_rear: 2500.0          # N s/m, derived: 0.3 of critical damping of the rear corner
   roll_centre_height_front: 0.08 # m, estimate: typical McPherson strut front at ride height
   roll_centre_height_rear: 0.12  # m, estimate: typical multi-link rear
-  camber_front: -0.0087         # rad, estimate: -0.5 deg static, laden
-  camber_rear: -0.0175          # rad, estimate: -1.0 deg static, laden
+  camber_front: -0.0087         # rad, estimate: -0.5 deg static, laden (workshop figure at the reference height 0 +- 30'; docs/wear.md, Which wheel wears most)
+  camber_rear: -0.0175          # rad, estimate: -1.0 deg static, laden (workshop figure at the reference height -1 deg 50' +- 30')
   camber_gain_front: -0.17      # rad/m, estimate: McPherson, about -1 deg per 100 mm of bump
   camber_gain_rear: -0.35       # rad/m, estimate: multi-link, about -2 deg per 100 mm of bump
-  toe_front: 0.0009             # rad, estimate: 0.05 deg toe-in per wheel
-  toe_rear: 0.0026              # rad, estimate: 0.15 deg toe-in per wheel
+  toe_front: 0.0009             # rad, estimate: 0.05 deg toe-in per wheel (workshop figure 0 +- 0.5 mm for the axle)
+  toe_rear: 0.0026              # rad, estimate: 0.15 deg toe-in per wheel (workshop figure 1.5 +- 0.5 mm for the axle, 0.11 deg per wheel on a 15 in rim)
   toe_gain_front: -0.05         # rad/m, estimate: 0.3 deg toe-out per 100 mm of bump (roll understeer)
   toe_gain_rear: 0.06           # rad/m, estimate: 0.35 deg toe-in per 100 mm of bump (passive rear steer, roll understeer)
 
