@@ -53,6 +53,9 @@ VARIANTS: dict[str, tuple[str, dict[str, float]]] = {
                       {"mass": 1550.0, "cg_to_front_axle": 1.047}),
     "two_occupants_no_rear_toe": ("two front occupants, no static rear toe",
                                   {"mass": 1550.0, "cg_to_front_axle": 1.047, "toe_rear": 0.0}),
+    # the default car on the brush tyre whose trailing band is sub-stepped (docs/tyre.md)
+    "default_trailing_band": ("default car, tyre with trailing_substeps 8",
+                              {"tyre:trailing_substeps": 8}),
     # a probe of the tyre, not a car: half the tread's loss factor lets the brushes leaving
     # the patch spring back faster, so more of their deflection is released in friction
     "workshop_tread_loss_half": ("workshop, tread loss factor 0.10 (probe)",

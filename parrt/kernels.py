@@ -760,7 +760,7 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
         contact_length, edge_band, mass, stiffness, damping, area, width, coupling, slip_x,
         slip_y, yaw_rate, rolling_speed, travel_speed, dt, friction_code, friction_params,
         friction_table, wear_code, wear_params, rho, land_ratio, old, totals, slide_index,
-        slide, solve_work, pending)
+        slide, solve_work, pending, 0, x_position, 0.0, 0.0, True)
 
 
 @njit(cache=True, error_model="numpy")
@@ -777,13 +777,20 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
                coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
                friction_code, friction_params, friction_table, wear_code, wear_params, rho,
-               land_ratio, old, totals, slide_index, slide, solve_work, pending):
+               land_ratio, old, totals, slide_index, slide, solve_work, pending, part,
+               member_x, member_travel, band_width, predict):
     """:func:`brush_layer_step` with its work arrays (:func:`layer_work`) given, so that a
-    time loop allocates them once."""
+    time loop allocates them once.
+
+    ``part`` 0 advances every brush of the window; 1 only those outside the trailing band, 2
+    only those inside it: a brush is in the band when its position at the end of the whole
+    step, ``member_x``, lies within ``member_travel`` behind and ``band_width`` before its
+    row's trailing edge (:func:`advance_tyre` sub-steps the band). With ``predict`` False the
+    neighbours' deflections are taken from ``old`` as given (:func:`neighbour_prediction`)."""
     n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
     coupled = coupling > 0.0
-    if coupled:
+    if coupled and predict:
         # the neighbours' deflections at mid-step, predicted from their state at the step's
         # start (exact for a brush that stays stuck): Jacobi with this predictor lags by the
         # step squared, not by the step
@@ -837,10 +844,23 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
     travel = abs(rolling_speed) * dt
     n_grid = pressure_grid.shape[0]
     peak_z, bell_width = log_speed_shape(friction_code, friction_params)
+    band_low = np.inf
+    band_high = -np.inf
+    if part == 2:
+        for j in range(n_y):
+            band_low = min(band_low, trail_edge[j] - member_travel)
+            band_high = max(band_high, trail_edge[j] + band_width)
     for w in range(n_w):
+        if part == 2 and not band_low < member_x[w] < band_high:
+            continue
         i = theta_index[w]
         x_end = x_position[w]
         for j in range(n_y):
+            if part != 0:
+                in_band = (trail_edge[j] - member_travel < member_x[w]
+                           < trail_edge[j] + band_width)
+                if in_band != (part == 2):
+                    continue
             if flags[i, j] == OUT and not (trail_edge[j] - travel < x_end
                                            < lead_edge[j] + travel):
                 # out of the patch, and every position of this step is beyond its ends
@@ -1136,9 +1156,108 @@ N_STRUCTURE = 9
 
 
 @njit(cache=True, error_model="numpy")
+def neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position, slip_x,
+                         slip_y, yaw_rate, ahead_band, ahead_out, member_x, trail_edge,
+                         member_travel, band_width, near_band):
+    """The neighbours' deflections a sub-step of the trailing band sees (:func:`advance_tyre`).
+
+    Each window brush's deflection is carried ahead at its velocity relative to its base by
+    ``ahead_band`` [s] if it is in the band (its state is that of the band's sub-step) and by
+    ``ahead_out`` [s] if not (its state is still that of the step's start); brushes out of
+    the patch count as undeformed. ``x_mid`` are the window's positions at the sub-step's
+    middle [m]; ``member_x``, ``member_travel``, ``band_width`` decide membership as in
+    :func:`layer_step`. With ``near_band`` only the columns of the window within one brush of
+    the band are predicted (all the band's sub-steps need).
+    """
+    n_w = theta_index.shape[0]
+    n_y = kinematics.shape[1]
+    low = np.inf
+    high = -np.inf
+    if near_band:
+        spacing = abs(member_x[1] - member_x[0]) if n_w > 1 else 0.0
+        for j in range(n_y):
+            low = min(low, trail_edge[j] - member_travel - spacing)
+            high = max(high, trail_edge[j] + band_width + spacing)
+    for w in range(n_w):
+        if near_band and not low < member_x[w] < high:
+            continue
+        i = theta_index[w]
+        for j in range(n_y):
+            if flags[i, j] == OUT:
+                old[w, j, 0] = 0.0
+                old[w, j, 1] = 0.0
+                continue
+            in_band = trail_edge[j] - member_travel < member_x[w] < trail_edge[j] + band_width
+            ahead = ahead_band if in_band else ahead_out
+            old[w, j, 0] = kinematics[i, j, UX] + ahead * (
+                kinematics[i, j, VX] - (slip_x - yaw_rate * y_position[j]))
+            old[w, j, 1] = kinematics[i, j, UY] + ahead * (
+                kinematics[i, j, VY] - (slip_y + yaw_rate * x_mid[w]))
+
+
+@njit(cache=True, error_model="numpy")
+def band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+              pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+              trail_edge, contact_length, edge_band, band_substeps, band_width, mass,
+              stiffness, damping, area, width, coupling, slip_x, slip_y, yaw_rate,
+              rolling_speed, travel_speed, dt, friction_code, friction_params, friction_table,
+              wear_code, wear_params, rho, land_ratio, old, old_rest, x_sub, x_mid,
+              band_totals, totals, slide_index, slide, solve_work, pending):
+    """One step of the brush layer with its trailing band sub-stepped (``band_substeps`` of
+    :func:`advance_tyre`); ``totals`` as of :func:`layer_step` for the whole step.
+
+    The rest of the patch sees the band's brushes as :func:`layer_step` sees every neighbour
+    (predicted at mid-step from the step's start); the band's sub-steps see the rest at their
+    start-of-step state carried to the sub-step's middle.
+    """
+    n_w = theta_index.shape[0]
+    member_travel = abs(rolling_speed) * dt
+    h = dt / band_substeps
+    for w in range(n_w):
+        x_mid[w] = x_position[w] + 0.5 * rolling_speed * dt
+    neighbour_prediction(old_rest, kinematics, flags, theta_index, x_mid, y_position, slip_x,
+                         slip_y, yaw_rate, 0.5 * dt, 0.5 * dt, x_position, trail_edge,
+                         member_travel, band_width, False)
+    for t in range(N_TOTALS):
+        band_totals[t] = 0.0
+    for sub in range(band_substeps):
+        for w in range(n_w):
+            x_sub[w] = x_position[w] + rolling_speed * h * (band_substeps - 1 - sub)
+            x_mid[w] = x_sub[w] + 0.5 * rolling_speed * h
+        neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position, slip_x,
+                             slip_y, yaw_rate, 0.5 * h, (sub + 0.5) * h, x_position,
+                             trail_edge, member_travel, band_width, True)
+        # the sub-steps resolve the band's ramp themselves: no edge sub-steps within them
+        # but for the brushes that cross the edge
+        layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_sub, y_position,
+                   pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                   trail_edge, contact_length, 0.0, mass, stiffness, damping, area,
+                   width, coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, h,
+                   friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+                   land_ratio, old, totals, slide_index, slide, solve_work, pending, 2,
+                   x_position, member_travel, band_width, False)
+        for t in range(N_TOTALS):
+            # rates over the sub-step count for its share of the step; energies as they are
+            if t in (TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS):
+                band_totals[t] += totals[t]
+            else:
+                band_totals[t] += totals[t] / band_substeps
+    layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+               pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+               trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
+               coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
+               friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+               land_ratio, old_rest, totals, slide_index, slide, solve_work, pending, 1,
+               x_position, member_travel, band_width, False)
+    for t in range(N_TOTALS):
+        totals[t] += band_totals[t]
+
+
+@njit(cache=True, error_model="numpy")
 def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position,
                  pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
-                 trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
+                 trail_edge, contact_length, edge_band, band_substeps, band_width, mass,
+                 stiffness, damping, area, width,
                  coupling, friction_code, friction_params, friction_table, wear_code,
                  wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx,
                  hub_vy, hub_spin, camber_yaw_rate, rigid, displacement, velocity, acceleration,
@@ -1155,6 +1274,13 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         Spin angle of the belt [rad]; updated.
     edge_band : float
         Width of the sub-stepped band at the patch edges [m].
+    band_substeps : int
+        With neighbour coupling and more than 1, the brushes within ``band_width`` [m] before
+        their row's trailing edge are advanced together in this many sub-steps, their
+        neighbours predicted anew before each (:func:`neighbour_prediction`), and the rest of
+        the patch in one step: near the trailing edge the brushes of a row snap out one after
+        another and move against their neighbours, which a step that holds the neighbours
+        cannot follow (docs/tyre.md, Small slip).
     window_half_length : float
         Brushes with ``|x|`` below this are examined for contact [m].
     rolling_radius : float
@@ -1186,8 +1312,13 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
     theta_index = np.zeros(n_w, dtype=np.int64)
     x_position = np.zeros(n_w)
     old = np.zeros((n_w, n_y, 2))
+    old_rest = np.zeros((n_w, n_y, 2))
+    x_sub = np.zeros(n_w)
+    x_mid = np.zeros(n_w)
+    band_totals = np.zeros(N_TOTALS)
     totals = np.zeros(N_TOTALS)
     force = np.zeros(N_STRUCTURE)
+    banded = coupling > 0.0 and band_substeps > 1
     slide_index, slide, solve_work, pending = layer_work(n_w, n_y)
     for step in range(n_steps):
         ring_spin = hub_spin + (0.0 if rigid else velocity[RING_TORSION])
@@ -1218,13 +1349,23 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         slip_y = road_y + plate_vy
         yaw_rate = plate_yaw_rate + camber_yaw_rate
         travel = np.sqrt(hub_vx * hub_vx + hub_vy * hub_vy)
-        layer_step(
-            kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
-            pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
-            contact_length, edge_band, mass, stiffness, damping, area, width, coupling, slip_x,
-            slip_y, yaw_rate, rolling_speed, travel, dt, friction_code, friction_params,
-            friction_table, wear_code, wear_params, rho, land_ratio, old, totals, slide_index,
-            slide, solve_work, pending)
+        if banded:
+            band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
+                      y_position, pressure_grid, factor_grid, grid_x0, grid_dx,
+                      pressure_scale, lead_edge, trail_edge, contact_length, edge_band,
+                      band_substeps, band_width, mass, stiffness, damping, area, width,
+                      coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel, dt,
+                      friction_code, friction_params, friction_table, wear_code, wear_params,
+                      rho, land_ratio, old, old_rest, x_sub, x_mid, band_totals, totals,
+                      slide_index, slide, solve_work, pending)
+        else:
+            layer_step(
+                kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+                pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
+                coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel, dt, friction_code,
+                friction_params, friction_table, wear_code, wear_params, rho, land_ratio, old,
+                totals, slide_index, slide, solve_work, pending, 0, x_position, 0.0, 0.0, True)
         for t in range(N_TOTALS):
             totals_record[step, t] = totals[t]
         if not rigid:

@@ -176,12 +176,16 @@ _DECLARED: list[Parameter] = [
     _p("grid", "shoulder_refinement", "1", 0.0, 0.95,
        "0 gives uniform rows; towards 1 the rows crowd at the shoulders (cosine spacing)",
        PAPER_002 + ", section 2.2 (non-uniform axial spacing)"),
+    _p("grid", "trailing_substeps", "1", 1, 32,
+       "sub-steps in which the brushes near the trailing edge are advanced together (1: with "
+       "the rest of the patch); 8 converges small-slip wear at the default step",
+       "docs/tyre.md, Small slip"),
 ]
 
 PARAMETERS: dict[str, Parameter] = {p.name: p for p in _DECLARED}
 GROUPS: tuple[str, ...] = ("structure", "compound", "geometry", "operating", "grid")
 LAW_SECTIONS: tuple[str, ...] = ("friction", "wear", "footprint")
-INTEGER_PARAMETERS = frozenset({"lateral_rows"})
+INTEGER_PARAMETERS = frozenset({"lateral_rows", "trailing_substeps"})
 
 
 @dataclass(frozen=True)

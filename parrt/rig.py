@@ -44,6 +44,8 @@ from parrt.kernels import (
 from parrt.model import TyreModel, TyreState
 
 STEPS_PER_PITCH = 2  # default time resolution: two steps while a brush moves one pitch
+# the trailing band advanced together (`trailing_substeps`): two brush pitches in the patch
+TRAILING_BAND_PITCHES = 2.0
 MAX_STEP = 2e-4  # s: at low speed the structure, not the pitch, limits the step
 
 
@@ -247,7 +249,9 @@ def advance_brushes(kernel, model: TyreModel, state: TyreState, footprint: Footp
         n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
         state.wear_mass, grid.y_centres, footprint.pressure, factor, footprint.x0,
         footprint.dx, pressure_scale, footprint.lead, footprint.trail, footprint.length,
-        edge_band(model, spin * radius * dt), grid.mass, grid.stiffness, grid.damping,
+        edge_band(model, spin * radius * dt), int(values["trailing_substeps"]),
+        TRAILING_BAND_PITCHES * 2.0 * math.pi * radius / grid.n_theta, grid.mass,
+        grid.stiffness, grid.damping,
         grid.area * (radius / values["unloaded_radius"]), grid.width,
         values["neighbour_coupling"], model.friction_code, model.friction_params,
         model.friction_table, model.wear_code, model.wear_params, model.rho,

@@ -762,13 +762,17 @@ def test_newmark_step(tyre):
             scaled_close(x_k, x_t, np.abs(x_k).max(), err_msg=f"{name} at step {step}")
 
 
-ADVANCE_CASES = [("savkoor", "power_law", True, None), ("savkoor", "power_law", False, None),
-                 ("coulomb", "energy_rate_evolution", True, 0.0),
-                 ("huemer", "archard", False, None)]
+ADVANCE_CASES = [("savkoor", "power_law", True, None, 1), ("savkoor", "power_law", False, None, 1),
+                 ("coulomb", "energy_rate_evolution", True, 0.0, 1),
+                 ("huemer", "archard", False, None, 1),
+                 # the trailing band advanced together in sub-steps
+                 ("savkoor", "power_law", True, None, 4), ("huemer", "archard", False, None, 3),
+                 ("coulomb", "power_law", True, 0.0, 4)]
 
 
-@pytest.mark.parametrize(("friction", "wear", "rigid", "coupling"), ADVANCE_CASES)
-def test_advance_tyre(tyre, friction, wear, rigid, coupling):
+@pytest.mark.parametrize(("friction", "wear", "rigid", "coupling", "band_substeps"),
+                         ADVANCE_CASES)
+def test_advance_tyre(tyre, friction, wear, rigid, coupling, band_substeps):
     """advance_tyre over 50 steps against the twin loop (brush layer + Newmark)."""
     model = small_model(tyre, friction, wear, coupling)
     grid = model.grid
@@ -782,7 +786,7 @@ def test_advance_tyre(tyre, friction, wear, rigid, coupling):
     n_steps = 50
     code, params, table, wear_code, wear_params = law_codes_of(model)
 
-    def run(advance):
+    def run(advance, band_substeps=band_substeps):
         state = model.new_state()
         state.rotation[0] = 0.123
         if rigid:
@@ -797,6 +801,7 @@ def test_advance_tyre(tyre, friction, wear, rigid, coupling):
                 state.wear_mass, grid.y_centres, footprint.pressure,
                 model.factor_grid(footprint), footprint.x0, footprint.dx, 1.0, footprint.lead,
                 footprint.trail, footprint.length, 2.0 * model.tyre.values["tread_depth"],
+                band_substeps, 2.0 * 2.0 * math.pi * radius / grid.n_theta,
                 grid.mass, grid.stiffness, grid.damping, grid.area, grid.width,
                 model.tyre.values["neighbour_coupling"], code, params, table, wear_code,
                 wear_params, model.rho, model.tyre.values["land_ratio"], -footprint.x0,
@@ -808,7 +813,12 @@ def test_advance_tyre(tyre, friction, wear, rigid, coupling):
 
     state_k, totals_k, record_k = run(kernels.advance_tyre)
     state_t, totals_t, record_t = run(twin.advance_tyre)
-    context = f"{friction}/{wear}, rigid={rigid}"
+    if band_substeps > 1:
+        # the band's sub-steps change the result only where the brushes are coupled
+        _, together, _ = run(kernels.advance_tyre, band_substeps=1)
+        differs = not np.array_equal(together, totals_k)
+        assert differs == (model.tyre.values["neighbour_coupling"] > 0.0)
+    context = f"{friction}/{wear}, rigid={rigid}, band sub-steps {band_substeps}"
     np.testing.assert_allclose(state_k.rotation, state_t.rotation, rtol=1e-13, atol=0.0)
     compare_states((state_k.kinematics, state_k.flags, state_k.pass_energy, state_k.wear_mass),
                    (state_t.kinematics, state_t.flags, state_t.pass_energy, state_t.wear_mass),

@@ -138,17 +138,44 @@ def _neighbour_sums(start: np.ndarray, theta_index: np.ndarray, n_theta: int
     return sums, count
 
 
+def in_band(member_x, trail, member_travel: float, band_width: float) -> np.ndarray:
+    """Window x rows: whether each brush is in the trailing band (as `kernels.layer_step`)."""
+    x = np.asarray(member_x, dtype=np.float64)[:, None]
+    return (trail - member_travel < x) & (x < trail + band_width)
+
+
+def neighbour_prediction(kinematics, flags, theta_index, x_mid, y_position, slip_x, slip_y,
+                         yaw_rate, ahead_band, ahead_out, member_x, trail_edge, member_travel,
+                         band_width) -> np.ndarray:
+    """Twin of :func:`parrt.kernels.neighbour_prediction`, returned (window x rows x 2)."""
+    kin = kinematics[theta_index].astype(np.float64)
+    flag = flags[theta_index]
+    n_w, n_y = kin.shape[:2]
+    trail = np.broadcast_to(np.asarray(trail_edge, dtype=np.float64)[None, :], (n_w, n_y))
+    ahead = np.where(in_band(member_x, trail, member_travel, band_width), ahead_band,
+                     ahead_out)[..., None]
+    base = np.stack([np.broadcast_to(slip_x - yaw_rate * np.asarray(y_position)[None, :],
+                                     (n_w, n_y)),
+                     np.broadcast_to(slip_y + yaw_rate * np.asarray(x_mid)[:, None],
+                                     (n_w, n_y))], axis=-1)
+    return np.where((flag != OUT)[..., None], kin[..., :2] + ahead * (kin[..., 2:] - base), 0.0)
+
+
 def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
                      y_position, pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale,
                      lead_edge, trail_edge, contact_length, edge_band, mass, stiffness, damping,
                      area, width, coupling, slip_x, slip_y, yaw_rate, rolling_speed,
                      travel_speed, dt, friction_code, friction_params, friction_table,
                      wear_code, wear_params, rho, land_ratio, old=None,
-                     totals=None) -> np.ndarray:
+                     totals=None, part=0, member_x=None, member_travel=0.0, band_width=0.0,
+                     predicted=None) -> np.ndarray:
     """Advance the brushes of the patch window by one step; return the step's totals.
 
     Same arguments and in-place updates as :func:`parrt.kernels.brush_layer_step` (whose
-    docstring lists them); the work array ``old`` is accepted and left alone.
+    docstring lists them); the work array ``old`` is accepted and left alone. ``part``,
+    ``member_x``, ``member_travel`` and ``band_width`` select the brushes as in
+    :func:`parrt.kernels.layer_step`; ``predicted`` (window x rows x 2), when given, are the
+    neighbours' deflections (:func:`neighbour_prediction`) instead of the mid-step ones.
     The window's circumferential indices must be distinct.
 
     Returns
@@ -180,10 +207,11 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     length = per_row(contact_length)
     k_n = coupling * k
     if coupling > 0.0:
-        x_mid = x_end + 0.5 * rolling_speed * dt
-        base_mid = np.stack([slip_x - yaw_rate * y, slip_y + yaw_rate * x_mid], axis=-1)
-        predicted = np.where((flag != OUT)[..., None],
-                             kin[..., :2] + 0.5 * dt * (kin[..., 2:] - base_mid), 0.0)
+        if predicted is None:
+            x_mid = x_end + 0.5 * rolling_speed * dt
+            base_mid = np.stack([slip_x - yaw_rate * y, slip_y + yaw_rate * x_mid], axis=-1)
+            predicted = np.where((flag != OUT)[..., None],
+                                 kin[..., :2] + 0.5 * dt * (kin[..., 2:] - base_mid), 0.0)
         neighbours, count = _neighbour_sums(predicted, theta_index, n_theta)
     else:
         neighbours, count = np.zeros((n_w, n_y, 2)), np.zeros(shape, dtype=np.int64)
@@ -193,6 +221,9 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     near_edge = (((trail - travel < x_end) & (x_end < trail + edge_band))
                  | ((lead - edge_band < x_end) & (x_end < lead + travel)))
     n_sub = np.where(near_edge, EDGE_SUBSTEPS, 1)
+    member = np.ones(shape, dtype=bool)
+    if part != 0:
+        member = in_band(member_x, trail, member_travel, band_width) == (part == 2)
     h_sub = dt / n_sub
     with np.errstate(divide="ignore", invalid="ignore"):
         covered = np.where(length > 0.0, (a / b) * travel_speed / length, 0.0)
@@ -200,7 +231,7 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
 
     acc = np.zeros(N_TOTALS)  # time integrals over the step (exit energy and wear as is)
     for sub in range(EDGE_SUBSTEPS):
-        active = sub < n_sub
+        active = (sub < n_sub) & member
         if not active.any():
             break
         x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)

@@ -13,12 +13,16 @@ import math
 import numpy as np
 
 from tests.reference.brush_numpy import (
+    N_TOTALS,
+    TOTAL_EXIT_ENERGY,
     TOTAL_FX,
     TOTAL_FY,
     TOTAL_FZ,
     TOTAL_MX,
     TOTAL_MZ,
+    TOTAL_WEAR_MASS,
     brush_layer_step,
+    neighbour_prediction,
 )
 
 RING_X, RING_Y, RING_Z, RING_CAMBER, RING_TORSION, RING_YAW = range(6)
@@ -60,7 +64,8 @@ def newmark_step(displacement: np.ndarray, velocity: np.ndarray, acceleration: n
 
 def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position,
                  pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
-                 trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
+                 trail_edge, contact_length, edge_band, band_substeps, band_width, mass,
+                 stiffness, damping, area, width,
                  coupling, friction_code, friction_params, friction_table, wear_code,
                  wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx,
                  hub_vy, hub_spin, camber_yaw_rate, rigid, displacement, velocity, acceleration,
@@ -94,14 +99,47 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         road_x = hub_vx * np.cos(yaw) + hub_vy * np.sin(yaw)
         road_y = hub_vy * np.cos(yaw) - hub_vx * np.sin(yaw)
         rolling_speed = ring_spin * rolling_radius
-        totals = brush_layer_step(
-            kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
-            pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
-            trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
-            coupling, road_x + plate_velocity[PLATE_X] - rolling_speed,
-            road_y + plate_velocity[PLATE_Y], plate_velocity[PLATE_YAW] + camber_yaw_rate,
-            rolling_speed, np.hypot(hub_vx, hub_vy), dt, friction_code,
-            friction_params, friction_table, wear_code, wear_params, rho, land_ratio)
+        slip_x = road_x + plate_velocity[PLATE_X] - rolling_speed
+        slip_y = road_y + plate_velocity[PLATE_Y]
+        yaw_rate = plate_velocity[PLATE_YAW] + camber_yaw_rate
+        footprint = (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                     trail_edge, contact_length)
+        brushes = (mass, stiffness, damping, area, width, coupling, slip_x, slip_y, yaw_rate,
+                   rolling_speed, np.hypot(hub_vx, hub_vy))
+        common = (*footprint, edge_band, *brushes)
+        laws = (friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+                land_ratio)
+        if coupling > 0.0 and band_substeps > 1:
+            # the trailing band in sub-steps, its neighbours predicted anew before each;
+            # the rest of the patch in one step, seeing the band at its start-of-step state
+            member_travel = abs(rolling_speed) * dt
+            h = dt / band_substeps
+            band = (x_position, trail_edge, member_travel, band_width)
+            rest = neighbour_prediction(kinematics, flags, theta_index,
+                                        x_position + 0.5 * rolling_speed * dt, y_position,
+                                        slip_x, slip_y, yaw_rate, 0.5 * dt, 0.5 * dt, *band)
+            totals = np.zeros(N_TOTALS)
+            for sub in range(band_substeps):
+                x_sub = x_position + rolling_speed * h * (band_substeps - 1 - sub)
+                predicted = neighbour_prediction(
+                    kinematics, flags, theta_index, x_sub + 0.5 * rolling_speed * h,
+                    y_position, slip_x, slip_y, yaw_rate, 0.5 * h, (sub + 0.5) * h, *band)
+                # no edge sub-steps within the band's own (but for brushes crossing the edge)
+                part = brush_layer_step(
+                    kinematics, flags, pass_energy, wear_mass, theta_index, x_sub, y_position,
+                    *footprint, 0.0, *brushes, h, *laws, part=2, member_x=x_position,
+                    member_travel=member_travel, band_width=band_width, predicted=predicted)
+                share = np.full(N_TOTALS, 1.0 / band_substeps)
+                share[[TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS]] = 1.0
+                totals += part * share
+            totals += brush_layer_step(
+                kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+                *common, dt, *laws, part=1, member_x=x_position, member_travel=member_travel,
+                band_width=band_width, predicted=rest)
+        else:
+            totals = brush_layer_step(
+                kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+                *common, dt, *laws)
         totals_record[step] = totals
         if not rigid:
             force = np.zeros(N_STRUCTURE)
