@@ -1208,7 +1208,9 @@ def band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position
 
     The rest of the patch sees the band's brushes as :func:`layer_step` sees every neighbour
     (predicted at mid-step from the step's start); the band's sub-steps see the rest at their
-    start-of-step state carried to the sub-step's middle.
+    start-of-step state carried to the sub-step's middle. The band lies at ``trail_edge``,
+    where the brushes leave when the belt rolls forward; rolling backwards they leave at the
+    leading edge, which is then only edge sub-stepped as usual.
     """
     n_w = theta_index.shape[0]
     member_travel = abs(rolling_speed) * dt
