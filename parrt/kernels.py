@@ -794,18 +794,12 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
         # the neighbours' deflections at mid-step, predicted from their state at the step's
         # start (exact for a brush that stays stuck): Jacobi with this predictor lags by the
         # step squared, not by the step
+        x_mid = np.empty(n_w)
         for w in range(n_w):
-            i = theta_index[w]
-            for j in range(n_y):
-                if flags[i, j] == OUT:
-                    old[w, j, 0] = 0.0
-                    old[w, j, 1] = 0.0
-                else:
-                    old[w, j, 0] = kinematics[i, j, UX] + 0.5 * dt * (
-                        kinematics[i, j, VX] - (slip_x - yaw_rate * y_position[j]))
-                    old[w, j, 1] = kinematics[i, j, UY] + 0.5 * dt * (
-                        kinematics[i, j, VY] - (slip_y + yaw_rate * (
-                            x_position[w] + 0.5 * rolling_speed * dt)))
+            x_mid[w] = x_position[w] + 0.5 * rolling_speed * dt
+        neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position, slip_x,
+                             slip_y, yaw_rate, 0.5 * dt, 0.5 * dt, x_position, trail_edge,
+                             0.0, 0.0, False)
     # per-row constants: the neighbour springs (two around, one per row beside) and the
     # implicit update of a whole step
     k_n_row = np.empty(n_y)
