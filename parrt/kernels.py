@@ -754,13 +754,17 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     """
     slide_index, slide, solve_work, pending = layer_work(theta_index.shape[0],
                                                          kinematics.shape[1])
+    if coupling > 0.0:
+        mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position, slip_x,
+                            slip_y, yaw_rate, rolling_speed, dt, trail_edge,
+                            np.empty(theta_index.shape[0]))
     layer_step(
         kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
         pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
         contact_length, edge_band, mass, stiffness, damping, area, width, coupling, slip_x,
         slip_y, yaw_rate, rolling_speed, travel_speed, dt, friction_code, friction_params,
         friction_table, wear_code, wear_params, rho, land_ratio, old, totals, slide_index,
-        slide, solve_work, pending, 0, x_position, 0.0, 0.0, True)
+        slide, solve_work, pending, 0, x_position, 0.0, 0.0)
 
 
 @njit(cache=True, error_model="numpy")
@@ -778,28 +782,18 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
                friction_code, friction_params, friction_table, wear_code, wear_params, rho,
                land_ratio, old, totals, slide_index, slide, solve_work, pending, part,
-               member_x, member_travel, band_width, predict):
+               member_x, member_travel, band_width):
     """:func:`brush_layer_step` with its work arrays (:func:`layer_work`) given, so that a
     time loop allocates them once.
 
     ``part`` 0 advances every brush of the window; 1 only those outside the trailing band, 2
     only those inside it: a brush is in the band when its position at the end of the whole
     step, ``member_x``, lies within ``member_travel`` behind and ``band_width`` before its
-    row's trailing edge (:func:`advance_tyre` sub-steps the band). With ``predict`` False the
-    neighbours' deflections are taken from ``old`` as given (:func:`neighbour_prediction`)."""
+    row's trailing edge (:func:`advance_tyre` sub-steps the band). The neighbours'
+    deflections are those in ``old`` (:func:`neighbour_prediction`, by the caller)."""
     n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
     coupled = coupling > 0.0
-    if coupled and predict:
-        # the neighbours' deflections at mid-step, predicted from their state at the step's
-        # start (exact for a brush that stays stuck): Jacobi with this predictor lags by the
-        # step squared, not by the step
-        x_mid = np.empty(n_w)
-        for w in range(n_w):
-            x_mid[w] = x_position[w] + 0.5 * rolling_speed * dt
-        neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position, slip_x,
-                             slip_y, yaw_rate, 0.5 * dt, 0.5 * dt, x_position, trail_edge,
-                             0.0, 0.0, False)
     # per-row constants: the neighbour springs (two around, one per row beside) and the
     # implicit update of a whole step
     k_n_row = np.empty(n_y)
@@ -1190,6 +1184,19 @@ def neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position,
 
 
 @njit(cache=True, error_model="numpy")
+def mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position, slip_x,
+                        slip_y, yaw_rate, rolling_speed, dt, trail_edge, x_mid):
+    """The neighbours' deflections of a whole step (:func:`layer_step`): each brush's state at
+    the step's start carried to mid-step, ``u + dt/2 (v - v_base)`` (exact for a brush that
+    stays stuck: Jacobi with this predictor lags by the step squared, not by the step).
+    ``x_mid`` is work space of the window's length."""
+    for w in range(theta_index.shape[0]):
+        x_mid[w] = x_position[w] + 0.5 * rolling_speed * dt
+    neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position, slip_x, slip_y,
+                         yaw_rate, 0.5 * dt, 0.5 * dt, x_position, trail_edge, 0.0, 0.0, False)
+
+
+@njit(cache=True, error_model="numpy")
 def band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
               pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
               trail_edge, contact_length, edge_band, band_substeps, band_width, mass,
@@ -1209,11 +1216,8 @@ def band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position
     n_w = theta_index.shape[0]
     member_travel = abs(rolling_speed) * dt
     h = dt / band_substeps
-    for w in range(n_w):
-        x_mid[w] = x_position[w] + 0.5 * rolling_speed * dt
-    neighbour_prediction(old_rest, kinematics, flags, theta_index, x_mid, y_position, slip_x,
-                         slip_y, yaw_rate, 0.5 * dt, 0.5 * dt, x_position, trail_edge,
-                         member_travel, band_width, False)
+    mid_step_neighbours(old_rest, kinematics, flags, theta_index, x_position, y_position,
+                        slip_x, slip_y, yaw_rate, rolling_speed, dt, trail_edge, x_mid)
     for t in range(N_TOTALS):
         band_totals[t] = 0.0
     for sub in range(band_substeps):
@@ -1231,7 +1235,7 @@ def band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position
                    width, coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, h,
                    friction_code, friction_params, friction_table, wear_code, wear_params, rho,
                    land_ratio, old, totals, slide_index, slide, solve_work, pending, 2,
-                   x_position, member_travel, band_width, False)
+                   x_position, member_travel, band_width)
         for t in range(N_TOTALS):
             # rates over the sub-step count for its share of the step; energies as they are
             if t in (TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS):
@@ -1244,7 +1248,7 @@ def band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position
                coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
                friction_code, friction_params, friction_table, wear_code, wear_params, rho,
                land_ratio, old_rest, totals, slide_index, slide, solve_work, pending, 1,
-               x_position, member_travel, band_width, False)
+               x_position, member_travel, band_width)
     for t in range(N_TOTALS):
         totals[t] += band_totals[t]
 
@@ -1355,13 +1359,17 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
                       rho, land_ratio, old, old_rest, x_sub, x_mid, band_totals, totals,
                       slide_index, slide, solve_work, pending)
         else:
+            if coupling > 0.0:
+                mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position,
+                                    slip_x, slip_y, yaw_rate, rolling_speed, dt, trail_edge,
+                                    x_mid)
             layer_step(
                 kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
                 pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
                 trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
                 coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel, dt, friction_code,
                 friction_params, friction_table, wear_code, wear_params, rho, land_ratio, old,
-                totals, slide_index, slide, solve_work, pending, 0, x_position, 0.0, 0.0, True)
+                totals, slide_index, slide, solve_work, pending, 0, x_position, 0.0, 0.0)
         for t in range(N_TOTALS):
             totals_record[step, t] = totals[t]
         if not rigid:

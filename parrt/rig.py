@@ -207,6 +207,12 @@ def edge_band(model: TyreModel, travel: float) -> float:
     return min(2.0 * model.tyre.values["tread_depth"], kernels.EDGE_SUBSTEPS * abs(travel))
 
 
+def trailing_band(model: TyreModel, radius: float) -> float:
+    """Width of the trailing band that ``trailing_substeps`` advances together [m]:
+    ``TRAILING_BAND_PITCHES`` brush pitches in the patch, at the rolling radius ``radius``."""
+    return TRAILING_BAND_PITCHES * 2.0 * math.pi * radius / model.grid.n_theta
+
+
 def advance_brushes(kernel, model: TyreModel, state: TyreState, footprint: Footprint,
                     factor: np.ndarray,
                     pressure_scale: float, radius: float, n_steps: int, dt: float,
@@ -250,8 +256,7 @@ def advance_brushes(kernel, model: TyreModel, state: TyreState, footprint: Footp
         state.wear_mass, grid.y_centres, footprint.pressure, factor, footprint.x0,
         footprint.dx, pressure_scale, footprint.lead, footprint.trail, footprint.length,
         edge_band(model, spin * radius * dt), int(values["trailing_substeps"]),
-        TRAILING_BAND_PITCHES * 2.0 * math.pi * radius / grid.n_theta, grid.mass,
-        grid.stiffness, grid.damping,
+        trailing_band(model, radius), grid.mass, grid.stiffness, grid.damping,
         grid.area * (radius / values["unloaded_radius"]), grid.width,
         values["neighbour_coupling"], model.friction_code, model.friction_params,
         model.friction_table, model.wear_code, model.wear_params, model.rho,

@@ -27,6 +27,7 @@ from parrt import kernels
 from parrt.friction import FRICTION_LAWS
 from parrt.model import TyreModel
 from parrt.parameters import load_tyre
+from parrt.rig import trailing_band
 from parrt.wear import WEAR_LAWS
 from tests.reference import kernels_numpy as twin
 from tests.reference.brush_numpy import _neighbour_sums
@@ -801,7 +802,7 @@ def test_advance_tyre(tyre, friction, wear, rigid, coupling, band_substeps):
                 state.wear_mass, grid.y_centres, footprint.pressure,
                 model.factor_grid(footprint), footprint.x0, footprint.dx, 1.0, footprint.lead,
                 footprint.trail, footprint.length, 2.0 * model.tyre.values["tread_depth"],
-                band_substeps, 2.0 * 2.0 * math.pi * radius / grid.n_theta,
+                band_substeps, trailing_band(model, radius),
                 grid.mass, grid.stiffness, grid.damping, grid.area, grid.width,
                 model.tyre.values["neighbour_coupling"], code, params, table, wear_code,
                 wear_params, model.rho, model.tyre.values["land_ratio"], -footprint.x0,

@@ -119,6 +119,9 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
                                         x_position + 0.5 * rolling_speed * dt, y_position,
                                         slip_x, slip_y, yaw_rate, 0.5 * dt, 0.5 * dt, *band)
             totals = np.zeros(N_TOTALS)
+            # rates over a sub-step count for its share of the step; energies as they are
+            share = np.full(N_TOTALS, 1.0 / band_substeps)
+            share[[TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS]] = 1.0
             for sub in range(band_substeps):
                 x_sub = x_position + rolling_speed * h * (band_substeps - 1 - sub)
                 predicted = neighbour_prediction(
@@ -129,8 +132,6 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
                     kinematics, flags, pass_energy, wear_mass, theta_index, x_sub, y_position,
                     *footprint, 0.0, *brushes, h, *laws, part=2, member_x=x_position,
                     member_travel=member_travel, band_width=band_width, predicted=predicted)
-                share = np.full(N_TOTALS, 1.0 / band_substeps)
-                share[[TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS]] = 1.0
                 totals += part * share
             totals += brush_layer_step(
                 kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
