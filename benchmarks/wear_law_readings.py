@@ -1,11 +1,11 @@
 """The two readings of seed 002's covered area at the calm operating point.
 
-The reference tyre's local law `power_law_sliding` reads eq. 6 of seed 002 as the paper
-applies it (covered length = sliding speed x dt); `power_law` counts the road the patch travels
-over as the covered area (as a wear lab normalises it). Both with the reference tyre's
-constants, at 0.5 deg slip angle, 0.3 % drive slip, 20 m/s and 4.5 kN (the point `k_1` was set
-at, docs/tyre.md), on the full tyre at the default step; prints the wear of each, and the `k_1`
-the lab reading would need for the wear the sliding one gives. Run:
+The reference tyre's local law `power_law` counts the road the patch travels over as the
+covered area (as a wear lab normalises it); `power_law_sliding` reads eq. 6 of seed 002
+literally (covered length = sliding speed x dt). Both with the reference constants, at
+0.5 deg slip angle, 0.3 % drive slip, 20 m/s and 4.5 kN (the point `k_1` was set at,
+docs/tyre.md), on the full tyre at the default step; prints the wear of each and the `k_1`
+the literal reading would need for the same wear. Run:
 
     python benchmarks/wear_law_readings.py
 
@@ -41,8 +41,8 @@ def main() -> None:
         print(f"{name:18s} {per_km[name]:.4f} g/km (k_1 = {constants['k_1']:g}, "
               f"k_2 = {constants['k_2']:g})")
     ratio = per_km["power_law_sliding"] / per_km["power_law"]
-    print(f"sliding reading / lab reading: {ratio:.3f}; the lab reading gives the sliding "
-          f"reading's wear with k_1 = {constants['k_1'] * ratio:.3g}")
+    print(f"literal reading / lab reading: {ratio:.3f}; the same wear with k_1 = "
+          f"{constants['k_1'] / ratio:.3g}")
     print(f"RESULT sliding_to_lab_ratio={ratio:.4f}")
 
 

@@ -52,8 +52,7 @@ class PowerLaw(Law):
 
 @WEAR_LAWS.register("power_law_sliding")
 class PowerLawSliding(Law):
-    """Local power law ``k_1 w**k_2`` per covered area with eq. 6 of seed 002 as the paper
-    applies it: a brush covers its width times the distance it slides (the reference law).
+    """Local power law with eq. 6 of seed 002 read literally: covered length is sliding speed x dt.
     """
 
     code = 2

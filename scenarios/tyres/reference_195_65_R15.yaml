@@ -78,8 +78,9 @@ friction:
   k_p: 0.08          # weak fall of friction with pressure
 
 wear:
-  model: power_law_sliding  # eqs. 5-6 of seed 002 as the paper applies them: covered length = sliding speed x dt
-  k_1: 1.02e-10      # kg m^-2 (W m^-2)^-k_2; ~0.13 g/km at 0.5 deg slip angle and 0.3 % drive slip, 20 m/s, 4.5 kN (a calm-route operating point, docs/tyre.md)
+  model: power_law   # eqs. 5-6 of seed 002, covered area read as the lab normalises it
+  k_1: 1.5e-10       # kg m^-2 (W m^-2)^-k_2; ~0.13 g/km at 0.5 deg slip angle and 0.3 % drive slip, 20 m/s, 4.5 kN (a calm-route operating point, docs/tyre.md)
+                     # checked over scenarios/calm_route.yaml (50-100 km/h, |ay| <= 1.7 m/s^2): 93-126 mg/km per front tyre, 38-121 per rear (docs/wear.md)
   k_2: 1.25          # wear grows faster than frictional power, as rubber abrasion does
 
 footprint:

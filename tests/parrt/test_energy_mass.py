@@ -73,13 +73,9 @@ def test_mass_lost_equals_density_times_worn_volume(model):
 
 
 def test_halving_the_step_changes_force_and_wear_little(model):
-    """The reference law weighs each brush's wear by its sliding speed, which the step
-    resolves more slowly than the force; halving the step again must change it far less."""
     condition = RigCondition(SPEED, math.radians(3.0), 0.0, 0.0, FZ)
     dt = time_step(model, condition)
-    coarse, fine, finer = (steady_state(model, condition, dt=dt / f) for f in (1.0, 2.0, 4.0))
+    coarse = steady_state(model, condition, dt=dt)
+    fine = steady_state(model, condition, dt=dt / 2.0)
     assert abs(fine.fy / coarse.fy - 1.0) < 0.005
-    first = abs(fine.wear_rate / coarse.wear_rate - 1.0)
-    second = abs(finer.wear_rate / fine.wear_rate - 1.0)
-    assert first < 0.03
-    assert second < first / 2.0
+    assert abs(fine.wear_rate / coarse.wear_rate - 1.0) < 0.02

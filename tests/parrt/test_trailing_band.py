@@ -31,7 +31,7 @@ def test_small_slip_wear_at_the_default_step_matches_a_fine_step(coarse):
     # the brushes stepped with their neighbours held understate it; the band sub-stepped
     # together recovers it
     assert default / fine - 1.0 < -0.03
-    assert abs(banded / fine - 1.0) < 0.015
+    assert abs(banded / fine - 1.0) < 0.01
 
 
 def test_band_sub_steps_converge(coarse):
@@ -40,7 +40,7 @@ def test_band_sub_steps_converge(coarse):
     # each doubling of the band's sub-steps at least halves the error, to under a per cent
     assert errors[1] < 0.6 * errors[0] and errors[2] < 0.6 * errors[1] and errors[2] < 0.005
     # and the band changes little once the step itself is fine
-    assert abs(wear(coarse, 8, 32) / wear(coarse, 1, 32) - 1.0) < 0.015
+    assert abs(wear(coarse, 8, 32) / wear(coarse, 1, 32) - 1.0) < 0.01
 
 
 def test_independent_brushes_need_no_band(coarse):
