@@ -42,7 +42,8 @@ class PowerLaw(Law):
 
     The covered area is read as the lab normalises it (mass over travelled distance times
     width): each row of the patch covers the road at the patch's travel speed, shared among the
-    brushes in contact in that row, so a brush covers ``dx * V / l_row`` per second.
+    brushes in contact in that row, so a brush covers ``dx * V / l_row`` per second. A brush's
+    wear then depends on its row's contact length as well as on its own state.
     """
 
     code = 1
@@ -53,6 +54,10 @@ class PowerLaw(Law):
 @WEAR_LAWS.register("power_law_sliding")
 class PowerLawSliding(Law):
     """Local power law with eq. 6 of seed 002 read literally: covered length is sliding speed x dt.
+
+    Every brush of a row counts its own strip of road as covered, so the wear grows as one over
+    the circumferential pitch (``benchmarks/wear_law_readings.py``): its constants belong to a
+    grid.
     """
 
     code = 2
@@ -62,7 +67,11 @@ class PowerLawSliding(Law):
 
 @WEAR_LAWS.register("energy_rate")
 class EnergyRate(Law):
-    """Volume wear rate per area ``k_w q**a_w`` of the frictional power density q (seed 000)."""
+    """Volume wear rate per area ``k_w q**a_w`` of the frictional power density q (seed 000).
+
+    Seed 002's power law per unit of rubber area and time: each brush's wear depends on its
+    own state only, and the sum over the grid converges. The reference tyre's law.
+    """
 
     code = 3
     source = _SEED_000

@@ -78,10 +78,9 @@ friction:
   k_p: 0.08          # weak fall of friction with pressure
 
 wear:
-  model: power_law   # eqs. 5-6 of seed 002, covered area read as the lab normalises it
-  k_1: 1.5e-10       # kg m^-2 (W m^-2)^-k_2; ~0.13 g/km at 0.5 deg slip angle and 0.3 % drive slip, 20 m/s, 4.5 kN (a calm-route operating point, docs/tyre.md)
-                     # checked over scenarios/calm_route.yaml (50-100 km/h, |ay| <= 1.7 m/s^2): 93-126 mg/km per front tyre, 38-121 per rear (docs/wear.md)
-  k_2: 1.25          # wear grows faster than frictional power, as rubber abrasion does
+  model: energy_rate # seed 002's local power law per unit of rubber area: depth rate k_w w^a_w of the frictional power density w (eq. 13 of seed 000)
+  k_w: 3.855e-11     # m s^-1 (W m^-2)^-a_w; seed 000 Table 6 (LFT block tests of a tread compound): 7.783e-5 mm^2/N with w in N/(mm s), depth rate in mm/s
+  a_w: 1.1017        # seed 000 Table 6; ~0.06 g/km at 0.5 deg slip angle and 0.3 % drive slip, 20 m/s, 4.5 kN (docs/tyre.md)
 
 footprint:
   model: foundation

@@ -45,6 +45,8 @@ COULOMB = {"mu_s": 1.0, "mu_d": 0.8}
 # k_w [mm2/N] at a_w = 1.1017 -> 1e-3 * (1e-3)**a_w * k_w; E_w0 2.879 N/mm = 2879 J/m2
 ENERGY_RATE = {"k_w": 1e-3 * 1e-3 ** 1.1017 * 7.783e-5, "a_w": 1.1017}
 ENERGY_EVOLUTION = {**ENERGY_RATE, "E_w0": 2879.0, "p_w": 0.03}
+# seed 002's power law at the constants it was first set with (docs/tyre.md, Wear)
+POWER_LAW = {"k_1": 1.5e-10, "k_2": 1.25}
 ARCHARD = {"k": 2e-13}
 
 RTOL = 1e-10
@@ -86,8 +88,7 @@ def friction_choice(tyre, name: str) -> dict[str, float]:
 
 def wear_choice(tyre, name: str) -> dict[str, float]:
     """Parameter values of a wear law for the tests."""
-    power = dict(tyre.wear.values)
-    return {"none": {}, "power_law": power, "power_law_sliding": power,
+    return {"none": {}, "power_law": POWER_LAW, "power_law_sliding": POWER_LAW,
             "energy_rate": ENERGY_RATE, "energy_rate_evolution": ENERGY_EVOLUTION,
             "archard": ARCHARD}[name]
 

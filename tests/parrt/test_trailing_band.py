@@ -30,7 +30,7 @@ def test_small_slip_wear_at_the_default_step_matches_a_fine_step(coarse):
     banded = wear(coarse, 8, 2)
     # the brushes stepped with their neighbours held understate it; the band sub-stepped
     # together recovers it
-    assert default / fine - 1.0 < -0.03
+    assert default / fine - 1.0 < -0.02
     assert abs(banded / fine - 1.0) < 0.01
 
 
