@@ -4,20 +4,19 @@
 #
 #   parrt run scenarios/ideal_track_mileage.yaml -o out/mileage
 #
-# 40 km, not the 4000 km of the paper's first wear measurement (seed 002, section 5): that was
+# 160 km, not the 4000 km of the paper's first wear measurement (seed 002, section 5): that was
 # the CISA road course (scenarios/calm_route_mileage.yaml drives 4000 km of calm roads); the
 # ideal track is a lap near the car's limits (5.5-6.7 m/s^2), on which a front tyre loses
-# about 8 g/km, so its deepest row would reach the legal 1.6 mm after some 130 km. 40 km
-# wears it 1.6-2.0 mm deep, where the feedback has something to show.
+# about 2 g/km, some 50 times what it loses on calm roads. 160 km wear its deepest row well
+# over a millimetre, where the feedback has something to show.
 #
 # Each interval after the first replays the lap's 74 s hub history on every wheel's worn tyre:
 # at the reference 5 mm x 20-row grid that is about a minute of a core per wheel and lap, so
-# the brush grid is coarsened to 10 mm x 12 rows (its lap loses 0.5 % (LF) and 1.3 % (RF) more
-# mass than the reference grid's), and only the front tyres, which wear most, are mapped.
-# With a 4 km interval the run simulates 10 laps per wheel (about 6 min on the two-core
-# machine; docs/wear.md, Long mileage).
+# the brush grid is coarsened to 10 mm x 12 rows, and only the front tyres, which wear most,
+# are mapped. With a 16 km interval the run simulates 10 laps per wheel (about 6 min on the
+# two-core machine; docs/wear.md, Long mileage).
 # Paths are relative to this file.
-name: ideal track, 40 km, footprint feedback
+name: ideal track, 160 km, footprint feedback
 drive: vehicles/ideal_track_drive.yaml   # car, track, tyre and driver (the `parrt drive` scenario)
 wheels: [LF, RF]
 chunk: 0.002   # s: hub inputs are held over chunks of this length (the vehicle records at 200 Hz)
@@ -25,7 +24,7 @@ grid:
   pitch: 0.01  # m, twice the reference pitch
   rows: 12     # across the tread (reference 20)
 mileage:
-  distance: 40000        # m
-  interval: 4000         # m, 2.7 laps of 1486 m between updates of the worn profile
+  distance: 160000       # m
+  interval: 16000        # m, 10.8 laps of 1486 m between updates of the worn profile
   feedback: footprint    # the worn rows' shorter blocks and lower pressure act on the next lap
   compare_without_feedback: true

@@ -86,11 +86,14 @@ def section_bars(results: xr.Dataset) -> str:
 
 def mileage_profiles(results: xr.Dataset) -> str:
     """Transverse worn profile of every wheel after the long mileage, with the profile
-    feedback and (when compared) without (PNG, base64); thin lines: earlier intervals."""
+    feedback and (when compared) without, and below them the difference of the two, where
+    the feedback's effect on the shape shows (PNG, base64); thin lines: earlier intervals."""
     plt = _pyplot()
     wheels = list(results["wheel"].values)
-    fig, axes = plt.subplots(1, len(wheels), figsize=(4.5 * len(wheels), 4), sharey=True,
-                             squeeze=False)
+    compared = "mileage_transverse_profile_no_feedback" in results
+    fig, axes = plt.subplots(2 if compared else 1, len(wheels),
+                             figsize=(4.5 * len(wheels), 6.5 if compared else 4),
+                             sharex=True, sharey="row", squeeze=False)
     y = results["y"].values * 1e3
     profiles = results["mileage_transverse_profile"].values * 1e3
     km = results["mileage_distance"].values[-1] / 1e3
@@ -100,15 +103,23 @@ def mileage_profiles(results: xr.Dataset) -> str:
             ax.plot(y, earlier, color="tab:blue", alpha=0.25, linewidth=0.8)
         ax.plot(y, profiles[-1, k], color="tab:blue", marker=".",
                 label=f"{feedback} feedback")
-        if "mileage_transverse_profile_no_feedback" in results:
-            ax.plot(y, results["mileage_transverse_profile_no_feedback"].values[-1, k] * 1e3,
-                    color="tab:red", linestyle="--", marker=".", label="no feedback")
+        if compared:
+            base = results["mileage_transverse_profile_no_feedback"].values[-1, k] * 1e3
+            ax.plot(y, base, color="tab:red", linestyle="--", marker=".", label="no feedback")
+            below = axes[1, k]
+            below.axhline(0.0, color="0.5", linewidth=0.8)
+            below.plot(y, (profiles[-1, k] - base) * 1e3, color="tab:purple", marker=".")
+            below.set_xlabel("lateral position y [mm] (ISO: + left)")
+            below.grid(True, alpha=0.3)
+        else:
+            ax.set_xlabel("lateral position y [mm] (ISO: + left)")
         ax.set_title(f"{wheel} after {km:g} km")
-        ax.set_xlabel("lateral position y [mm] (ISO: + left)")
         ax.grid(True, alpha=0.3)
-    axes[0, 0].invert_yaxis()  # depth downwards, as the tread is worn (the axes share y)
+    axes[0, 0].invert_yaxis()  # depth downwards, as the tread is worn (the row shares y)
     axes[0, 0].set_ylabel("worn depth, mean around [mm]")
     axes[0, 0].legend()
+    if compared:
+        axes[1, 0].set_ylabel(f"{feedback} feedback minus none [um]")
     fig.tight_layout()
     return _png(fig)
 

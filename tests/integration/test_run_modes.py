@@ -52,7 +52,7 @@ def test_the_mileage_scenario_is_valid():
     assert loaded["grid"] == {"pitch": 0.01, "rows": 12}
     mileage = loaded["mileage"]
     assert (mileage["distance"], mileage["interval"], mileage["feedback"], mileage["compare"]) \
-        == (40000.0, 4000.0, "footprint", True)
+        == (160000.0, 16000.0, "footprint", True)
     assert not mileage["refresh"]
     refreshed = load_run_scenario(ROOT / "scenarios" / "ideal_track_mileage_refreshed.yaml")
     assert refreshed["mileage"]["refresh"]
