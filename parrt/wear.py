@@ -69,8 +69,9 @@ class PowerLawSliding(Law):
 class EnergyRate(Law):
     """Volume wear rate per area ``k_w q**a_w`` of the frictional power density q (seed 000).
 
-    Seed 002's power law per unit of rubber area and time: each brush's wear depends on its
-    own state only, and the sum over the grid converges. The reference tyre's law.
+    A power law in w per unit of rubber area and time (seed 002's eq. 5 taken at a fixed lab
+    contact time): each brush's wear depends on its own state only, and the sum over the grid
+    converges. The reference tyre's law.
     """
 
     code = 3

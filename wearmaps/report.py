@@ -86,8 +86,8 @@ def section_bars(results: xr.Dataset) -> str:
 
 def mileage_profiles(results: xr.Dataset) -> str:
     """Transverse worn profile of every wheel after the long mileage, with the profile
-    feedback and (when compared) without, and below them the difference of the two, where
-    the feedback's effect on the shape shows (PNG, base64); thin lines: earlier intervals."""
+    feedback and (when compared) without, and below them the difference of the two, deeper
+    downwards as above (PNG, base64); thin lines: earlier intervals."""
     plt = _pyplot()
     wheels = list(results["wheel"].values)
     compared = "mileage_transverse_profile_no_feedback" in results
@@ -119,6 +119,7 @@ def mileage_profiles(results: xr.Dataset) -> str:
     axes[0, 0].set_ylabel("worn depth, mean around [mm]")
     axes[0, 0].legend()
     if compared:
+        axes[1, 0].invert_yaxis()
         axes[1, 0].set_ylabel(f"{feedback} feedback minus none [um]")
     fig.tight_layout()
     return _png(fig)

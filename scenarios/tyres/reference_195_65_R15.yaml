@@ -78,7 +78,7 @@ friction:
   k_p: 0.08          # weak fall of friction with pressure
 
 wear:
-  model: energy_rate # seed 002's local power law per unit of rubber area: depth rate k_w w^a_w of the frictional power density w (eq. 13 of seed 000)
+  model: energy_rate # local power law per unit of rubber area: depth rate k_w w^a_w of the frictional power density w (eq. 13 of seed 000; docs/tyre.md, Wear)
   k_w: 3.855e-11     # m s^-1 (W m^-2)^-a_w; seed 000 Table 6 (LFT block tests of a tread compound): 7.783e-5 mm^2/N with w in N/(mm s), depth rate in mm/s
   a_w: 1.1017        # seed 000 Table 6; ~0.06 g/km at 0.5 deg slip angle and 0.3 % drive slip, 20 m/s, 4.5 kN (docs/tyre.md)
 
