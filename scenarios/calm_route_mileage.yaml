@@ -8,7 +8,7 @@
 # The front tyres, which wear most, on a 10 mm x 12-row brush grid (the lap's 2.5 km take
 # under a minute of a core per wheel there); an update every 500 km, 8 laps per wheel in all
 # (5 min on the two-core machine). Halving the interval to 250 km changes the final
-# masses by under 0.1 % and the profiles by under 0.2 % of the deepest row (docs/wear.md,
+# masses by under 0.1 % and the profiles by 0.2 % of the deepest row at most (docs/wear.md,
 # Long mileage).
 # Paths are relative to this file.
 name: calm route, 4000 km, footprint feedback
