@@ -38,6 +38,7 @@ sys.path.insert(0, str(ROOT))
 from parrt.model import TyreModel  # noqa: E402
 from parrt.parameters import load_tyre  # noqa: E402
 from parrt.rig import RigCondition, steady_state, time_step  # noqa: E402
+from tests.reference.wear_numpy import FORMER_POWER_LAW_CONSTANTS  # noqa: E402
 
 TYRE = ROOT / "scenarios" / "tyres" / "reference_195_65_R15.yaml"
 CONDITIONS = {"calm (0.5 deg, 0.3 % drive slip)": RigCondition(20.0, math.radians(0.5), 0.003,
@@ -45,8 +46,7 @@ CONDITIONS = {"calm (0.5 deg, 0.3 % drive slip)": RigCondition(20.0, math.radian
               "3 deg": RigCondition(20.0, math.radians(3.0), 0.0, 0.0, 4500.0)}
 # (pitch [m], lateral rows): the rows stay at the reference tyre's 20 once the pitch is fine
 GRIDS = ((0.01, 12), (0.005, 20), (0.0025, 20))
-# seed 002's power law at the constants it was first set with (docs/tyre.md, Wear)
-POWER_LAW = {"k_1": 1.5e-10, "k_2": 1.25}
+POWER_LAW = FORMER_POWER_LAW_CONSTANTS
 
 
 def readings(reference) -> dict[str, tuple[str, dict[str, float]]]:

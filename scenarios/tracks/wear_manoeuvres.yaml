@@ -4,10 +4,11 @@
 # in both curve directions: steady curves at about 1 and 1.9 m/s^2 at low (55 km/h), middle
 # (75-80 km/h) and high (100 km/h) speed, whose transitions sweep ay from 0 to their level;
 # curves taken while speeding up and while slowing down, each way; straights speeding up
-# (0.7-0.8 m/s^2), cruising and braking (0.8-0.9 m/s^2) across the speed range. Wear grows faster
-# than the forces, so a map interpolates well only between manoeuvres of similar severity: a
-# cruising straight and a 1.6 m/s^2 curve differ sixfold on the outer front (docs/wear.md). None of the sections is one of scenarios/tracks/calm_route.yaml,
-# which checks a map built from these (benchmarks/route_extrapolation.py).
+# (0.7-0.8 m/s^2), cruising and braking (0.8-0.9 m/s^2) across the speed range. Wear grows
+# faster than the forces, so a map interpolates well only between manoeuvres of similar
+# severity: a cruising straight and a 1.6 m/s^2 curve differ sixfold on the outer front
+# (docs/wear.md). None of the sections is one of scenarios/tracks/calm_route.yaml, which
+# checks a map built from these (benchmarks/route_extrapolation.py).
 #
 # Each line ends with the nominal longitudinal and lateral accelerations [m/s^2]
 # (ax = (v1^2 - v0^2) / 2L, ay = v^2 / R). Format: docs/tracks.md.

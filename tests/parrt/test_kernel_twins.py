@@ -32,6 +32,7 @@ from parrt.wear import WEAR_LAWS
 from tests.reference import kernels_numpy as twin
 from tests.reference.brush_numpy import _neighbour_sums
 from tests.reference.friction_numpy import SOLVE_STEP_TOLERANCE
+from tests.reference.wear_numpy import FORMER_POWER_LAW_CONSTANTS
 
 ROOT = Path(__file__).resolve().parents[2]
 TYRE_FILE = ROOT / "scenarios" / "tyres" / "reference_195_65_R15.yaml"
@@ -45,8 +46,7 @@ COULOMB = {"mu_s": 1.0, "mu_d": 0.8}
 # k_w [mm2/N] at a_w = 1.1017 -> 1e-3 * (1e-3)**a_w * k_w; E_w0 2.879 N/mm = 2879 J/m2
 ENERGY_RATE = {"k_w": 1e-3 * 1e-3 ** 1.1017 * 7.783e-5, "a_w": 1.1017}
 ENERGY_EVOLUTION = {**ENERGY_RATE, "E_w0": 2879.0, "p_w": 0.03}
-# seed 002's power law at the constants it was first set with (docs/tyre.md, Wear)
-POWER_LAW = {"k_1": 1.5e-10, "k_2": 1.25}
+POWER_LAW = FORMER_POWER_LAW_CONSTANTS
 ARCHARD = {"k": 2e-13}
 
 RTOL = 1e-10

@@ -7,10 +7,11 @@ import pytest
 
 from parrt.model import TyreModel
 from parrt.rig import RigCondition, steady_state
+from tests.reference.wear_numpy import FORMER_POWER_LAW_CONSTANTS
 
 # 3 deg: the wear comes from the sliding half of the patch, which every pitch here resolves
 CORNERING = RigCondition(20.0, math.radians(3.0), 0.0, 0.0, 4500.0)
-POWER_LAW = {"k_1": 1.5e-10, "k_2": 1.25}
+POWER_LAW = FORMER_POWER_LAW_CONSTANTS
 
 
 def wear_per_pitch(tyre, law: str, constants: dict) -> list[float]:

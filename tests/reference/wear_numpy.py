@@ -18,6 +18,9 @@ from __future__ import annotations
 import numpy as np
 
 NO_WEAR, POWER_LAW, POWER_LAW_SLIDING, ENERGY_RATE, ENERGY_RATE_EVOLUTION, ARCHARD = range(6)
+# seed 002's power law at the constants the reference tyre first had (docs/tyre.md, Wear): the
+# constants the power-law readings are compared with
+FORMER_POWER_LAW_CONSTANTS = {"k_1": 1.5e-10, "k_2": 1.25}
 
 
 def wear_mass_increment(code: int, params: np.ndarray, friction_power, normal_force, area,
