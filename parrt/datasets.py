@@ -11,7 +11,7 @@ import numpy as np
 import xarray as xr
 
 from parrt import __version__
-from parrt.files import atomic_output
+from parrt.files import write_netcdf
 from parrt.parameters import TyreParameters
 
 AXIS_SYSTEM = ("ISO 8855 (x forward, y left, z up); forces of the road on the tyre at the "
@@ -94,9 +94,7 @@ def write_atomic(data: xr.Dataset, path: str | Path) -> Path:
     path = Path(path)
     data = data.copy()
     data.attrs["content_hash"] = content_hash(data)
-    with atomic_output(path) as temporary:
-        data.to_netcdf(temporary)
-    return path
+    return write_netcdf(data, path)
 
 
 def read_verified(path: str | Path) -> xr.Dataset | None:

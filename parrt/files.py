@@ -8,6 +8,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+import xarray as xr
+
 
 @contextmanager
 def atomic_output(path: str | Path) -> Iterator[Path]:
@@ -30,3 +32,30 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
     finally:
         if os.path.exists(temporary):
             os.remove(temporary)
+
+
+def compressed_encoding(data: xr.Dataset, level: int = 4) -> dict[str, dict]:
+    """netCDF encoding that deflates every numeric variable (zlib with byte shuffle).
+
+    Lossless: values read back bit for bit. Text and object variables are left as they are,
+    since netCDF4 cannot deflate variable-length strings.
+    """
+    encoding = {}
+    for name, variable in data.variables.items():
+        if variable.dtype.kind in "fiub" and variable.ndim > 0:
+            encoding[name] = {"zlib": True, "complevel": level, "shuffle": True}
+    return encoding
+
+
+def write_netcdf(data: xr.Dataset, path: str | Path) -> Path:
+    """Write ``data`` to ``path`` compressed and atomically (temporary name, then rename)."""
+    path = Path(path)
+    data = data.copy()
+    for variable in data.variables.values():
+        # layout read from an earlier file (contiguous storage, its chunks) would clash with
+        # deflation; the new file chooses its own
+        for key in ("contiguous", "chunksizes", "original_shape", "source"):
+            variable.encoding.pop(key, None)
+    with atomic_output(path) as temporary:
+        data.to_netcdf(temporary, engine="netcdf4", encoding=compressed_encoding(data))
+    return path

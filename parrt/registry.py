@@ -55,6 +55,10 @@ class Registry(Generic[T]):
         """Registered names, ``none`` first."""
         return sorted(self._entries, key=lambda n: (n != "none", n))
 
+    def items(self) -> list[tuple[str, T]]:
+        """``(name, entry)`` pairs, ``none`` first."""
+        return [(name, self._entries[name]) for name in self.names()]
+
     def __contains__(self, name: object) -> bool:
         return name in self._entries
 

@@ -17,13 +17,27 @@ app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="parrt: rigid-ring brush tyre model for tyre wear prediction.")
 
 
+def _version(value: bool) -> None:
+    if value:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            number = version("parrt")
+        except PackageNotFoundError:  # run from a source tree that was not installed
+            number = "unknown (not installed)"
+        typer.echo(f"parrt {number}")
+        raise typer.Exit(0)
+
+
 @app.callback()
-def _commands() -> None:
+def _commands(show_version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True,
+        help="print the version and exit")) -> None:
     """parrt: rigid-ring brush tyre model for tyre wear prediction."""
 
 # modules that add commands to ``app`` when imported
 COMMAND_MODULES = ("scenarios.testrig_command", "scenarios.drive_command",
-                   "scenarios.run_command", "scenarios.route_command")
+                   "scenarios.run_command", "scenarios.route_command", "scenarios.list_command")
 
 
 def _load_commands() -> None:

@@ -28,6 +28,7 @@ import typer
 
 from parrt.inputs import InputError, check_keys, key_line, load_yaml, mapping_line
 from scenarios.cli import app
+from scenarios.progress import WORKERS_HELP, default_workers
 
 SCENARIO_KEYS = ("name", "description", "vehicle", "track", "tyre", "tyre_table", "driver",
                  "simulation")
@@ -141,22 +142,23 @@ def run_drive(pieces: dict[str, Any], *, strict: bool = False,
 
 @app.command("drive")
 def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
-          out: Path = typer.Option(..., "-o", "--out", help="output directory"),
+          output: Path = typer.Option(..., "-o", "--output", help="directory for the results"),
           strict: bool = typer.Option(False, "--strict",
                                       help="a section the car cannot follow is an error"),
           plots: bool = typer.Option(True, "--plots/--no-plots", help="draw the plots"),
-          workers: int = typer.Option(1, "--workers", help="processes for the tyre table"),
+          workers: int = typer.Option(default_workers(), "--workers", min=1,
+                                      help=WORKERS_HELP + ", for the tyre table"),
           ) -> None:
     """Drive the car over the track: check the track, run, write vehicle_run.nc and plots."""
     from vehicle.datasets import write_dataset
 
     pieces = load_drive_scenario(scenario, workers=workers)
     ds, findings, summary = run_drive(pieces, strict=strict, scenario=scenario)
-    target = write_dataset(ds, Path(out) / "vehicle_run.nc")
+    target = write_dataset(ds, Path(output) / "vehicle_run.nc")
     typer.echo(f"wrote {target}")
     if plots:
         from vehicle.plots import draw_all
 
-        for figure in draw_all(ds, Path(out)):
+        for figure in draw_all(ds, Path(output)):
             typer.echo(f"wrote {figure}")
     typer.echo(json.dumps(summary))

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from parrt.files import atomic_output
+from parrt.files import atomic_output, compressed_encoding
 from parrt.inputs import InputError, as_float, check_keys, closest, key_line, load_yaml
 from parrt.parameters import INTEGER_PARAMETERS, load_tyre, read_parameter
 from scenarios.mileage_run import load_mileage
@@ -212,7 +212,8 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
     # so an interrupted run leaves what was there before (or nothing), never half a result
     with atomic_output(out / "results.nc") as results_file, \
             atomic_output(out / "report.html") as report_file:
-        results.to_netcdf(results_file)
+        results.to_netcdf(results_file, engine="netcdf4",
+                          encoding=compressed_encoding(results))
         with tempfile.TemporaryDirectory() as folder:
             figure = combined_slip_diagram(pieces["table"], "Fy", Path(folder) / "circle.png")
             extra = {"Friction circle of the tyre (test rig)": base64.b64encode(

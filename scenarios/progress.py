@@ -8,6 +8,15 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 
+def default_workers() -> int:
+    """Worker processes a command uses unless told: one per core, at most two (the
+    characterisation and the wheels gain little beyond that on a desktop)."""
+    return min(2, os.cpu_count() or 1)
+
+
+WORKERS_HELP = "worker processes (at least 1)"
+
+
 def interactive() -> bool:
     """Whether stderr is a terminal and we are not in CI."""
     return sys.stderr.isatty() and not os.environ.get("CI")

@@ -29,6 +29,7 @@ import typer
 
 from parrt.inputs import InputError, closest
 from scenarios.cli import app
+from scenarios.progress import WORKERS_HELP, default_workers
 
 CHANNELS = ("time", "v", "ax", "ay")
 ALIASES = {"speed": "v"}
@@ -242,13 +243,12 @@ def wear_map_command(
         output: Path = typer.Option(..., "-o", "--output", help="the map file to write"),
 ) -> None:
     """Build a wear-rate map over (ax, ay, v) from simulated manoeuvres (results.nc files)."""
-    from parrt.files import atomic_output
+    from parrt.files import write_netcdf
     from wearmaps.datasets import wear_map_dataset
 
     wear_map = load_map(list(results))
     data = wear_map_dataset(wear_map)
-    with atomic_output(output) as temporary:
-        data.to_netcdf(temporary)
+    write_netcdf(data, output)
     points = wear_map.points
     typer.echo(f"{points.shape[0]} operating points over ax {points[:, 0].min():+.2f}.."
                f"{points[:, 0].max():+.2f} m/s^2, ay {points[:, 1].min():+.2f}.."
@@ -264,14 +264,16 @@ def route_command(
         maps: list[Path] = typer.Option(..., "--map", help="wear_map.nc, or results.nc files "
                                         "(repeat --map) to build it from"),
         laps: int = typer.Option(1, "--laps", min=1, help="times the route is driven"),
-        workers: int = typer.Option(1, "--workers", help="processes for a tyre table, if a "
-                                    "drive scenario needs one"),
+        workers: int = typer.Option(default_workers(), "--workers", min=1,
+                                    help=WORKERS_HELP + ", for a tyre table if a drive "
+                                    "scenario needs one"),
 ) -> None:
     """Wear of a long route from a wear-rate map of simulated manoeuvres (seed 002, 5.2)."""
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
-    from parrt.files import atomic_output
+    from parrt.files import write_netcdf
     from wearmaps.datasets import route_dataset
 
     wear_map = load_map(list(maps))
@@ -282,13 +284,12 @@ def route_command(
                          summary["extrapolated_share"],
                          {"route": str(route), "map_sources": "\n".join(wear_map.sources)})
     target = Path(output) / "route_wear.nc"
-    with atomic_output(target) as temporary:
-        data.to_netcdf(temporary)
+    write_netcdf(data, target)
     view = Table(title=f"{route.name}: {laps} x {summary['distance'] / 1e3:.3f} km, "
                  f"{summary['extrapolated_share'] * 100:.1f} % of it outside the map")
     for column in summary["rows"][0]:
-        view.add_column(column, justify="right")
+        view.add_column(escape(column), justify="right")
     for row in summary["rows"]:
-        view.add_row(*row.values())
+        view.add_row(*map(escape, row.values()))
     Console().print(view)
     typer.echo(f"wrote {target}")

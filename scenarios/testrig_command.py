@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +18,7 @@ from parrt.parameters import load_tyre
 from parrt.plots import combined_slip_diagram, pure_slip_curves
 from parrt.testrig import TableGrid, cached_table, characterisation_jobs
 from scenarios.cli import app
-from scenarios.progress import progress_bar
+from scenarios.progress import WORKERS_HELP, default_workers, progress_bar
 
 
 def table_summary(table: xr.Dataset, vertical_stiffness: float) -> dict[str, float]:
@@ -70,15 +69,13 @@ def testrig(
     tyre_file: Path = typer.Argument(..., help="tyre parameter YAML file"),
     output: Path = typer.Option(..., "-o", "--output", help="directory for the results"),
     quick: bool = typer.Option(False, help="coarse grid (3 loads, camber 0) for a first look"),
-    workers: int = typer.Option(min(2, os.cpu_count() or 1), help="processes over the loads"),
+    workers: int = typer.Option(default_workers(), min=1, help=WORKERS_HELP + ", over the loads"),
     cache: bool = typer.Option(True, help="reuse a verified cached table of the same tyre"),
     loads: str = typer.Option("", help="comma-separated vertical loads [N] instead of the "
                                        "grid's"),
 ) -> None:
     """Characterise a tyre on the test rig: writes DIR/tyre_table.nc and its diagrams."""
     tyre = load_tyre(tyre_file)
-    if workers < 1:
-        raise InputError(f"got {workers}", key="--workers", expected="at least 1")
     grid = TableGrid.quick() if quick else TableGrid()
     if loads:
         grid = dataclasses.replace(grid, fz=parse_loads(loads))

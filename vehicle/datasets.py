@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from parrt.files import atomic_output
+from parrt.files import write_netcdf
 from vehicle import kernels as vk
 from vehicle.simulation import WHEELS, DriveRun
 
@@ -151,7 +151,4 @@ def _sections(run: DriveRun) -> dict:
 
 def write_dataset(ds: xr.Dataset, path: str | Path) -> Path:
     """Write netCDF to a temporary name in the target folder, then rename (atomic)."""
-    path = Path(path)
-    with atomic_output(path) as temporary:
-        ds.to_netcdf(temporary)
-    return path
+    return write_netcdf(ds, path)
