@@ -7,6 +7,7 @@ a message on stderr and exit code 2.
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -60,10 +61,16 @@ def load_yaml(path: str | Path) -> Any:
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", file=path)
+    raw = path.read_bytes()
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        raise InputError(f"byte 0x{raw[exc.start]:02x} at offset {exc.start} is not UTF-8 text",
+                         file=path, line=line, expected="a UTF-8 encoded YAML file") from None
     yaml = YAML(typ="rt")
     try:
-        with path.open("r", encoding="utf-8") as handle:
-            data = yaml.load(handle)
+        data = yaml.load(text)
     except YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = mark.line + 1 if mark is not None else None
@@ -71,7 +78,18 @@ def load_yaml(path: str | Path) -> Any:
                          line=line) from exc
     if data is None:
         raise InputError("file is empty", file=path, expected="a YAML mapping")
+    if not isinstance(data, Mapping):
+        raise InputError(f"the file holds a {_yaml_kind(data)} at the top level", file=path,
+                         line=1, expected="a mapping of keys to values (key: value lines)")
     return data
+
+
+def _yaml_kind(value: Any) -> str:
+    if isinstance(value, list):
+        return "list"
+    if isinstance(value, str):
+        return "text"
+    return "number" if isinstance(value, int | float) else type(value).__name__
 
 
 def key_line(mapping: Any, key: str) -> int | None:
@@ -119,4 +137,11 @@ def as_float(value: Any, *, file: str | Path | None, key: str, line: int | None)
     """Convert a YAML scalar to float, or raise naming the key."""
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise InputError(f"got {value!r}", file=file, key=key, line=line, expected="a number")
-    return float(value)
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        raise InputError(f"got {value!r}", file=file, key=key, line=line,
+                         expected="a finite number")
+    return number

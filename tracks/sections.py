@@ -58,6 +58,14 @@ class Section:
         return SECTION_KINDS.get(self.kind).curvature(self)
 
 
+#: Plausibility limits of a section [m] and [m/s]; each error says why.
+MIN_SECTION_LENGTH = 1.0
+MAX_SECTION_LENGTH = 1.0e5
+MIN_CURVE_RADIUS = 5.0
+MAX_CURVE_RADIUS = 1.0e5
+MAX_SPEED = 120.0
+
+
 class Problem(NamedTuple):
     """A value that cannot be used: ``key`` of the section (or track), message, expected."""
 
@@ -130,9 +138,12 @@ class Curve(SectionKind):
     @classmethod
     def problems(cls, section: Section) -> list[Problem]:
         found = []
-        if not (math.isfinite(section.radius) and section.radius > 0.0):
-            found.append(Problem("radius", f"radius {section.radius} m",
-                                 "the curve radius [m], a finite number > 0"))
+        if not (math.isfinite(section.radius)
+                and MIN_CURVE_RADIUS <= section.radius <= MAX_CURVE_RADIUS):
+            found.append(Problem("radius", f"radius {section.radius:g} m",
+                                 f"{MIN_CURVE_RADIUS:g} m <= radius <= {MAX_CURVE_RADIUS:g} m: "
+                                 "a car turns no tighter than about 5 m, and a larger radius "
+                                 "is a straight"))
         if section.direction not in (-1, 1):
             found.append(Problem("direction", f"direction {section.direction}",
                                  "'left' (+1) or 'right' (-1)"))
@@ -199,14 +210,18 @@ def section_problems(section: Section) -> list[Problem]:
     if section.kind not in SECTION_KINDS:
         return [Problem("kind", f"unknown section kind {section.kind!r}",
                         "one of " + ", ".join(SECTION_KINDS.names()))]
-    if not (math.isfinite(section.length) and section.length > 0.0):
-        found.append(Problem("length", f"length {section.length} m",
-                             "a finite length [m] > 0"))
+    if not (math.isfinite(section.length)
+            and MIN_SECTION_LENGTH <= section.length <= MAX_SECTION_LENGTH):
+        found.append(Problem("length", f"length {section.length:g} m",
+                             f"{MIN_SECTION_LENGTH:g} m <= length <= {MAX_SECTION_LENGTH:g} m: "
+                             "a section shorter than a car covers no manoeuvre, and a route "
+                             "longer than 100 km is a list of sections or `parrt route`"))
     for key in ("initial_speed", "final_speed"):
         value = getattr(section, key)
-        if not (math.isfinite(value) and value >= 0.0):
+        if not (math.isfinite(value) and 0.0 <= value <= MAX_SPEED):
             found.append(Problem(key, f"{key.replace('_', ' ')} {format_speed(value)}",
-                                 "a finite speed >= 0"))
+                                 f"a speed from 0 to {format_speed(MAX_SPEED)}, the top speed "
+                                 "of the fastest road and race cars"))
     if not found and section.initial_speed == 0.0 and section.final_speed == 0.0:
         found.append(Problem("final_speed", "the section starts and ends at rest, so it is "
                              "never covered", "initial_speed or final_speed > 0"))

@@ -73,7 +73,16 @@ BAD = {
                      ["unknown section kind 'curv'", "did you mean 'curve'",
                       "straight", "double_lane_change"]),
     "negative length": (4, "length: 100", "length: -100", "sections[0].length",
-                        ["> 0"]),
+                        ["1 m <= length"]),
+    # plausibility: shorter than a car, or longer than a route of sections should be
+    "vanishing length": (4, "length: 100", "length: 1e-300", "sections[0].length",
+                         ["1 m <= length", "shorter than a car"]),
+    "astronomic length": (4, "length: 100", "length: 1e12", "sections[0].length",
+                          ["length <= 100000 m"]),
+    "vanishing radius": (5, "radius: 385", "radius: 1e-300", "sections[1].radius",
+                         ["5 m <= radius", "no tighter than about 5 m"]),
+    "speed of a rocket": (4, 'final_speed: "50 km/h"', 'final_speed: "3000 km/h"',
+                          "sections[0].final_speed", ["the top speed"]),
     "negative radius": (5, "radius: 385", "radius: -385", "sections[1].radius",
                         ["radius [m]", "> 0"]),
     "zero radius": (5, "radius: 385", "radius: 0", "sections[1].radius", ["> 0"]),
@@ -90,7 +99,7 @@ BAD = {
     "lane change shift too large": (6, "lateral_shift: 5", "lateral_shift: 80",
                                     "sections[2].lateral_shift", ["too large", "<= 55"]),
     "negative speed": (7, 'final_speed: "0 km/h"', 'final_speed: "-10 km/h"',
-                       "sections[3].final_speed", [">= 0"]),
+                       "sections[3].final_speed", ["a speed from 0 to"]),
     "speed mismatch": (6, 'initial_speed: "25 m/s"', 'initial_speed: "80 km/h"',
                        "sections[2].initial_speed",
                        ["final speed of S2", "previous section's final speed, 25 m/s"]),
@@ -159,7 +168,7 @@ def test_missing_file(tmp_path):
 
 
 def test_tracks_built_in_code_are_checked_too():
-    with pytest.raises(InputError, match=r"key 'sections\[0\].radius'.*> 0"):
+    with pytest.raises(InputError, match=r"key 'sections\[0\].radius'.*5 m <= radius"):
         Track("t", [Section("A", "curve", 100.0, 10.0, 10.0, radius=-5.0, direction=1)])
     with pytest.raises(InputError, match=r"key 'sections\[1\].initial_speed'"):
         Track("t", [Section("A", "straight", 100.0, 10.0, 12.0),
