@@ -8,6 +8,8 @@ evaluated inside the numba kernels (:func:`parrt.kernels.friction_coefficient`).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from parrt.kernels import friction_coefficient, static_friction
@@ -50,6 +52,15 @@ class Savkoor(Law):
         Parameter("k_p", "1", 0.0, 1.0, "pressure exponent (friction falls with pressure)",
                   source),
     )
+
+    @classmethod
+    def relation_problems(cls, values: Mapping[str, float]) -> list[tuple[str, str, str]]:
+        if values["mu_m"] < values["mu_0"]:
+            return [("mu_m", f"peak mu_m = {values['mu_m']:g} is below mu_0 = "
+                     f"{values['mu_0']:g}",
+                     "mu_m >= mu_0: rubber's friction rises from its low-speed value to a "
+                     "peak at v_m (Savkoor's bell); a dip is not this law")]
+        return []
 
 
 @FRICTION_LAWS.register("huemer")

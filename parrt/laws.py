@@ -23,6 +23,12 @@ class Law:
     source: str = ""
 
     @classmethod
+    def relation_problems(cls, values: Mapping[str, float]) -> list[tuple[str, str, str]]:
+        """``(parameter, message, expected)`` for values that are each within their bounds but
+        together make no physical sense; none by default."""
+        return []
+
+    @classmethod
     def pack(cls, values: Mapping[str, float]) -> np.ndarray:
         """Parameter values [SI] as the float64 array the kernels read."""
         packed = np.zeros(max(len(cls.parameters), 1))

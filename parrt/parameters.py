@@ -333,6 +333,9 @@ def _validate_law(slot: str, section: Mapping[str, Any], *, file: str | Path | N
         line = key_line(section, key)
         value = as_float(section[key], file=file, key=f"{slot}.{key}", line=line)
         values[key] = parameter.check(value, file=file, key=f"{slot}.{key}", line=line)
+    for key, message, expected in entry.relation_problems(values):
+        raise InputError(message, file=file, key=f"{slot}.{key}", line=key_line(section, key),
+                         expected=expected)
     return LawChoice(str(section["model"]), values, text)
 
 

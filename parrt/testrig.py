@@ -12,7 +12,7 @@ import json
 import math
 import os
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -24,6 +24,7 @@ from parrt.datasets import read_verified, tyre_table_dataset, write_atomic
 from parrt.kernels import TOTAL_FX
 from parrt.model import TyreModel
 from parrt.parameters import TyreParameters
+from parrt.processes import worker_pool
 from parrt.rig import RigCondition, steady_state, step_response, time_step
 
 
@@ -197,7 +198,7 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
     jobs = characterisation_jobs(grid, mirror)
     results: list = [None] * len(jobs)
     if workers > 1 and len(jobs) > 1:
-        with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
+        with worker_pool(min(workers, len(jobs))) as pool:
             futures = {pool.submit(_run_job, tyre, grid, worn_depth, mirror, job): index
                        for index, job in enumerate(jobs)}
             for done, future in enumerate(as_completed(futures), start=1):
@@ -246,6 +247,19 @@ def cache_directory() -> Path:
     return Path(os.environ.get("PARRT_CACHE_DIR", Path.home() / ".cache" / "parrt"))
 
 
+def cached_table_path(tyre: TyreParameters, grid: TableGrid,
+                      worn_depth: np.ndarray | None = None) -> Path:
+    """Where the table of ``tyre`` (worn by ``worn_depth`` per row [m]) on ``grid`` is cached."""
+    worn = ""
+    if worn_depth is not None:
+        # to 0.1 um: the profile's own resolution is far coarser
+        rounded = np.round(np.asarray(worn_depth, dtype=float), 7)
+        # "_wornfull": characterised without the mirror symmetry where the profile breaks it
+        worn = "_wornfull" + hashlib.sha256(rounded.tobytes()).hexdigest()[:12]
+    return cache_directory() / (f"tyre_table_{tyre.digest()}_{grid.digest()}{worn}_"
+                                f"{__version__}_r{TABLE_REVISION}.nc")
+
+
 def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers: int = 1,
                  progress: Callable[[int, int], None] | None = None, use_cache: bool = True,
                  worn_depth: np.ndarray | None = None) -> tuple[xr.Dataset, bool]:
@@ -260,14 +274,7 @@ def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
         The table, and whether it came from the cache.
     """
     grid = TableGrid() if grid is None else grid
-    worn = ""
-    if worn_depth is not None:
-        # to 0.1 um: the profile's own resolution is far coarser
-        rounded = np.round(np.asarray(worn_depth, dtype=float), 7)
-        # "_wornfull": characterised without the mirror symmetry where the profile breaks it
-        worn = "_wornfull" + hashlib.sha256(rounded.tobytes()).hexdigest()[:12]
-    path = cache_directory() / (f"tyre_table_{tyre.digest()}_{grid.digest()}{worn}_"
-                                f"{__version__}_r{TABLE_REVISION}.nc")
+    path = cached_table_path(tyre, grid, worn_depth)
     if use_cache:
         table = read_verified(path)
         if table is not None:

@@ -26,6 +26,7 @@ from typing import Any
 
 import typer
 
+from parrt.files import check_output_directory
 from parrt.inputs import InputError, check_keys, key_line, load_yaml, mapping_line
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers
@@ -56,8 +57,15 @@ def scenario_text(data: Any) -> str:
     return stream.getvalue()
 
 
-def load_drive_scenario(file: str | Path, *, workers: int = 1) -> dict[str, Any]:
-    """Read and validate a drive scenario; returns its validated pieces.
+def read_drive_scenario(file: str | Path) -> dict[str, Any]:
+    """Read and validate a drive scenario and every file it names, without building anything.
+
+    Returns
+    -------
+    dict
+        ``vehicle``, ``track``, ``driver``, ``settings`` (validated), ``tyre_file`` (a tyre
+        parameter file, checked) or ``table_file`` (a ready table), ``data`` (the YAML) and
+        ``name``.
 
     Raises
     ------
@@ -67,7 +75,6 @@ def load_drive_scenario(file: str | Path, *, workers: int = 1) -> dict[str, Any]
     from tracks import load_track
     from vehicle.driver import DriverParameters, SimulationSettings
     from vehicle.parameters import load_vehicle
-    from vehicle.tyre import TableTyre
 
     file = Path(file)
     data = load_yaml(file)
@@ -78,31 +85,52 @@ def load_drive_scenario(file: str | Path, *, workers: int = 1) -> dict[str, Any]
         raise InputError("give the tyre as exactly one of 'tyre' and 'tyre_table'", file=file,
                          key="tyre", line=mapping_line(data),
                          expected="tyre: TYRE.yaml or tyre_table: tyre_table.nc")
-    vehicle = load_vehicle(_path(data, "vehicle", file))
-    track = load_track(_path(data, "track", file))
-    driver = DriverParameters.from_dict(data["driver"], file=file)
-    settings = SimulationSettings.from_dict(data["simulation"], file=file)
-    tyre_parameters = None
+    out: dict[str, Any] = {
+        "vehicle": load_vehicle(_path(data, "vehicle", file)),
+        "track": load_track(_path(data, "track", file)),
+        "driver": DriverParameters.from_dict(data["driver"], file=file),
+        "settings": SimulationSettings.from_dict(data["simulation"], file=file),
+        "tyre_file": None, "table_file": None, "data": data,
+        "name": str(data.get("name", file.stem))}
     if given[0] == "tyre_table":
+        out["table_file"] = _path(data, "tyre_table", file)
+    else:
+        from parrt.parameters import load_tyre
+
+        out["tyre_file"] = _path(data, "tyre", file)
+        load_tyre(out["tyre_file"])
+    return out
+
+
+def load_drive_scenario(file: str | Path, *, workers: int = 1) -> dict[str, Any]:
+    """Read and validate a drive scenario (:func:`read_drive_scenario`), then build its tyre
+    table (test rig, cached) or read the one it names; returns its validated pieces.
+
+    Raises
+    ------
+    InputError
+        Naming the file, key and line of what cannot be used.
+    """
+    from vehicle.tyre import TableTyre
+
+    read = read_drive_scenario(file)
+    if read["table_file"] is not None:
         import xarray as xr
 
-        table_file = _path(data, "tyre_table", file)
-        tyre = TableTyre.load(table_file)
-        with xr.open_dataset(table_file) as handle:
+        tyre = TableTyre.load(read["table_file"])
+        with xr.open_dataset(read["table_file"]) as handle:
             table = handle.load()
     else:
         from parrt.parameters import load_tyre
         from parrt.testrig import cached_table
 
-        tyre_file = _path(data, "tyre", file)
-        table, _ = cached_table(load_tyre(tyre_file), workers=workers)
-        tyre = TableTyre.from_dataset(table, source=f"{tyre_file} (test rig, cached)")
-        tyre_parameters = tyre_file
-    text = scenario_text(data)
-    return {"vehicle": vehicle, "track": track, "driver": driver, "settings": settings,
-            "tyre": tyre, "tyre_file": tyre_parameters, "table": table, "text": text,
-            "hash": hashlib.sha256(text.encode()).hexdigest()[:16],
-            "name": str(data.get("name", file.stem))}
+        table, _ = cached_table(load_tyre(read["tyre_file"]), workers=workers)
+        tyre = TableTyre.from_dataset(table, source=f"{read['tyre_file']} (test rig, cached)")
+    text = scenario_text(read["data"])
+    return {"vehicle": read["vehicle"], "track": read["track"], "driver": read["driver"],
+            "settings": read["settings"], "tyre": tyre, "tyre_file": read["tyre_file"],
+            "table": table, "text": text,
+            "hash": hashlib.sha256(text.encode()).hexdigest()[:16], "name": read["name"]}
 
 
 def run_drive(pieces: dict[str, Any], *, strict: bool = False,
@@ -152,6 +180,7 @@ def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
     """Drive the car over the track: check the track, run, write vehicle_run.nc and plots."""
     from vehicle.datasets import write_dataset
 
+    check_output_directory(output)
     pieces = load_drive_scenario(scenario, workers=workers)
     ds, findings, summary = run_drive(pieces, strict=strict, scenario=scenario)
     target = write_dataset(ds, Path(output) / "vehicle_run.nc")

@@ -21,6 +21,7 @@ model and tyre model simulations"), whose hub histories the worn brush tyres rep
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -38,6 +39,12 @@ if TYPE_CHECKING:
 MILEAGE_KEYS = ("distance", "interval", "feedback", "compare_without_feedback",
                 "refresh_tables")
 REQUIRED_KEYS = ("distance", "interval", "feedback")
+
+
+#: Longest mileage a run takes [m]: 1e6 km, ten times the life of a passenger tread.
+MAX_MILEAGE = 1.0e9
+#: Most profile updates a run takes: each simulates a lap of the brush tyres (minutes).
+MAX_INTERVALS = 1000
 
 
 def load_mileage(section: Any, *, file: Path, line: int | None) -> dict[str, Any]:
@@ -68,10 +75,18 @@ def load_mileage(section: Any, *, file: Path, line: int | None) -> dict[str, Any
     out: dict[str, Any] = {"file": file, "lines": lines}
     for key in ("distance", "interval"):
         value = as_float(section[key], file=file, key=f"mileage.{key}", line=lines[key])
-        if not (np.isfinite(value) and value > 0.0):
-            raise InputError(f"{key} = {value!r}", file=file, key=f"mileage.{key}",
-                             line=lines[key], expected="a positive distance [m]")
+        if not 0.0 < value <= MAX_MILEAGE:
+            raise InputError(f"{key} = {value:g} m", file=file, key=f"mileage.{key}",
+                             line=lines[key],
+                             expected=f"a distance [m] > 0 and <= {MAX_MILEAGE:g} m, the "
+                             "life of a tread many times over")
         out[key] = value
+    if out["interval"] > out["distance"]:
+        raise InputError(f"interval {out['interval']:g} m is longer than the distance "
+                         f"{out['distance']:g} m", file=file, key="mileage.interval",
+                         line=lines["interval"],
+                         expected="an update interval <= mileage.distance (the profile would "
+                         "never be fed back)")
     out["feedback"] = str(section["feedback"])
     PROFILE_FEEDBACK.get(out["feedback"], file=str(file), key="mileage.feedback",
                          line=lines["feedback"])
@@ -105,6 +120,14 @@ def mileage_plan(settings: dict[str, Any], lap_length: float) -> MileagePlan:
                          file=settings["file"], key="mileage.interval",
                          line=settings["lines"]["interval"],
                          expected=f"at least one lap, {lap_length:g} m")
+    intervals = math.ceil(settings["distance"] / settings["interval"] - 1e-9)
+    if intervals > MAX_INTERVALS:
+        raise InputError(f"{settings['distance']:g} m in intervals of "
+                         f"{settings['interval']:g} m would simulate {intervals} laps",
+                         file=settings["file"], key="mileage.interval",
+                         line=settings["lines"]["interval"],
+                         expected=f"at most {MAX_INTERVALS} intervals (each one simulates a "
+                         "lap of the brush tyres): a longer interval or a shorter distance")
     return MileagePlan(lap_length, settings["distance"], settings["interval"])
 
 

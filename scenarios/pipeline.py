@@ -52,12 +52,7 @@ def load_run_scenario(file: str | Path) -> dict[str, Any]:
     if not drive.is_file():
         raise InputError(f"no file {drive}", file=file, key="drive", line=key_line(data, "drive"),
                          expected="a `parrt drive` scenario file, relative to this one")
-    wheels = [str(w) for w in data["wheels"]]
-    for wheel in wheels:
-        if wheel not in WHEELS:
-            raise InputError(f"unknown wheel {wheel!r}", file=file, key="wheels",
-                             line=key_line(data, "wheels"), expected=", ".join(WHEELS),
-                             suggestions=closest(wheel, WHEELS))
+    wheels = _load_wheels(data, file)
     chunk = as_float(data["chunk"], file=file, key="chunk", line=key_line(data, "chunk"))
     if not 1e-4 <= chunk <= 0.05:
         raise InputError(f"chunk = {chunk:g} s", file=file, key="chunk",
@@ -83,6 +78,26 @@ def load_run_scenario(file: str | Path) -> dict[str, Any]:
             "wheels": wheels, "chunk": chunk, "coupling": coupling,
             "grid": _load_grid(data, file), "mileage": mileage, "text": text,
             "hash": hashlib.sha256(text.encode()).hexdigest()[:16]}
+
+
+def _load_wheels(data: Any, file: Path) -> list[str]:
+    """``wheels:`` → a non-empty list of distinct wheel labels, in the file's order."""
+    given, line = data["wheels"], key_line(data, "wheels")
+    expected = "a list of distinct wheels out of " + ", ".join(WHEELS) + ", e.g. [LF, RF]"
+    if not isinstance(given, list) or not given:
+        raise InputError(f"got {given!r}", file=file, key="wheels", line=line,
+                         expected=expected)
+    wheels = []
+    for wheel in given:
+        if not isinstance(wheel, str) or wheel not in WHEELS:
+            raise InputError(f"unknown wheel {wheel!r}", file=file, key="wheels", line=line,
+                             expected=", ".join(WHEELS),
+                             suggestions=closest(str(wheel), WHEELS))
+        if wheel in wheels:
+            raise InputError(f"wheel {wheel} given twice", file=file, key="wheels", line=line,
+                             expected=expected)
+        wheels.append(wheel)
+    return wheels
 
 
 def _load_grid(data: Any, file: Path) -> dict[str, float | int | None]:

@@ -243,9 +243,13 @@ def wear_map_command(
         output: Path = typer.Option(..., "-o", "--output", help="the map file to write"),
 ) -> None:
     """Build a wear-rate map over (ax, ay, v) from simulated manoeuvres (results.nc files)."""
-    from parrt.files import write_netcdf
+    from parrt.files import check_output_directory, write_netcdf
     from wearmaps.datasets import wear_map_dataset
 
+    check_output_directory(Path(output).parent)
+    if Path(output).is_dir():
+        raise InputError(f"{output} is a directory", key="--output",
+                         expected="the path of the map file to write, e.g. out/wear_map.nc")
     wear_map = load_map(list(results))
     data = wear_map_dataset(wear_map)
     write_netcdf(data, output)
@@ -273,9 +277,10 @@ def route_command(
     from rich.markup import escape
     from rich.table import Table
 
-    from parrt.files import write_netcdf
+    from parrt.files import check_output_directory, write_netcdf
     from wearmaps.datasets import route_dataset
 
+    check_output_directory(output)
     wear_map = load_map(list(maps))
     series = read_route(route, workers=workers)
     summary = route_summary(wear_map, series, laps)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import typer
 
+from parrt.files import check_output_directory
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers, interactive
 
@@ -28,6 +29,7 @@ def run(scenario: Path = typer.Argument(..., help="wear scenario YAML"),
         if interactive():
             typer.echo(f"{stage}: {done}/{total}", err=True)
 
+    check_output_directory(output)
     results, rows = run_scenario(scenario, output, workers=workers, progress=progress)
     view = Table(title=f"{results.attrs.get('tyre', 'tyre')}: {results.attrs['note_lap']}")
     for column in rows[0]:

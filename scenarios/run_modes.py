@@ -17,6 +17,7 @@ import numpy as np
 import xarray as xr
 
 from parrt.parameters import load_tyre
+from parrt.processes import worker_pool
 from parrt.registry import Registry
 
 Progress = Callable[[str, int, int], None]
@@ -83,7 +84,7 @@ class WheelPool:
 
     def __enter__(self) -> WheelPool:
         if self.workers > 1:
-            self._pool = ProcessPoolExecutor(max_workers=self.workers)
+            self._pool = worker_pool(self.workers)
         return self
 
     def __exit__(self, kind, error, trace) -> None:

@@ -11,7 +11,7 @@ import typer
 import xarray as xr
 
 from parrt.datasets import write_atomic
-from parrt.files import atomic_output
+from parrt.files import atomic_output, check_output_directory
 from parrt.inputs import InputError
 from parrt.model import TyreModel
 from parrt.parameters import load_tyre
@@ -75,6 +75,7 @@ def testrig(
                                        "grid's"),
 ) -> None:
     """Characterise a tyre on the test rig: writes DIR/tyre_table.nc and its diagrams."""
+    check_output_directory(output)
     tyre = load_tyre(tyre_file)
     grid = TableGrid.quick() if quick else TableGrid()
     if loads:

@@ -1,0 +1,159 @@
+"""``parrt check FILE``: validate every file a scenario reaches and say what a run would do.
+
+Nothing is built or run: a tyre table that is not cached yet is only counted. The cost is an
+estimate from the speeds measured on a two-core machine (docs/tyre.md and docs/vehicle.md,
+Speed), scaled by the number of brushes in the patch and the simulated time.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from scenarios.cli import app
+from scenarios.progress import WORKERS_HELP, default_workers
+
+#: Core-seconds of one test-rig characterisation of a new tyre at the reference grid
+#: (5 mm x 20 rows): about a minute of wall time on two cores.
+RIG_CORE_SECONDS = 120.0
+#: Real-time factor of the 14-DOF car on table tyres, one core (benchmarks/vehicle_ideal_track.py).
+VEHICLE_REAL_TIME_FACTOR = 150.0
+#: Real-time factor of one brush tyre at the reference grid, one core (benchmarks/brush_kernel.py).
+BRUSH_REAL_TIME_FACTOR = 1.2
+#: Coupled mode runs the four brush tyres inside the car's loop on one core (docs/vehicle.md).
+COUPLED_REAL_TIME_FACTOR = 0.25
+_REFERENCE_BRUSHES = 398 * 20  # brushes of the reference grid
+
+
+def _kind(data: Any) -> str:
+    if "drive" in data and "wheels" in data:
+        return "run"
+    if "vehicle" in data and "track" in data:
+        return "drive"
+    if "sections" in data:
+        return "track"
+    if "structure" in data or "compound" in data:
+        return "tyre"
+    return "vehicle"
+
+
+def _table_plan(tyre_file: Path, workers: int) -> tuple[str, float]:
+    from parrt.grid import build_grid
+    from parrt.parameters import load_tyre
+    from parrt.testrig import TableGrid, cache_directory, cached_table_path
+
+    tyre = load_tyre(tyre_file)
+    path = cached_table_path(tyre, TableGrid())
+    if path.is_file():
+        return f"tyre table of {tyre.name}: cached ({path})", 0.0
+    grid = build_grid(tyre)
+    seconds = RIG_CORE_SECONDS * grid.area.size / _REFERENCE_BRUSHES / max(1, min(workers, 2))
+    return (f"tyre table of {tyre.name}: to characterise on the test rig "
+            f"(cache {cache_directory()})"), seconds
+
+
+def _drive_plan(drive: dict[str, Any]) -> tuple[str, float, float]:
+    track = drive["track"]
+    lap = track.nominal_lap_time() + drive["settings"]["hold_time"]
+    return (f"car {drive['vehicle'].name} over {track.name}: {track.length:.0f} m, "
+            f"{len(track.sections)} sections, about {lap:.0f} s of driving"), \
+        lap / VEHICLE_REAL_TIME_FACTOR, lap
+
+
+def check_file(file: Path, workers: int) -> list[tuple[str, float]]:
+    """Validate ``file`` and every file it reaches; ``(what would run, seconds)`` lines."""
+    from parrt.inputs import load_yaml
+
+    kind = _kind(load_yaml(file))
+    if kind == "track":
+        from tracks import load_track
+
+        track = load_track(file)
+        return [(f"track {track.name}: {track.length:.0f} m in {len(track.sections)} "
+                 f"sections, nominal lap {track.nominal_lap_time():.1f} s", 0.0)]
+    if kind == "vehicle":
+        from vehicle.parameters import load_vehicle
+
+        return [(f"vehicle {load_vehicle(file).name}: valid", 0.0)]
+    if kind == "tyre":
+        return [_table_plan(file, workers)]
+    from scenarios.drive_command import read_drive_scenario
+
+    if kind == "drive":
+        drive = read_drive_scenario(file)
+        lines = [_table_plan(drive["tyre_file"], workers)] if drive["tyre_file"] else [
+            (f"tyre table {drive['table_file']}: given", 0.0)]
+        text, seconds, _ = _drive_plan(drive)
+        return [*lines, (text, seconds)]
+    return _run_plan(file, workers)
+
+
+def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
+    from parrt.grid import build_grid
+    from parrt.parameters import load_tyre
+    from scenarios.drive_command import read_drive_scenario
+    from scenarios.pipeline import load_run_scenario
+
+    scenario = load_run_scenario(file)
+    drive = read_drive_scenario(scenario["drive"])
+    tyre_file = scenario["tyre"] or drive["tyre_file"]
+    lines = [_table_plan(drive["tyre_file"], workers)] if drive["tyre_file"] else [
+        (f"tyre table {drive['table_file']}: given", 0.0)]
+    text, seconds, lap = _drive_plan(drive)
+    lines.append((text, seconds))
+    if tyre_file is None:
+        from parrt.inputs import InputError
+
+        raise InputError("the wear run needs the tyre's parameters, not only its table",
+                         file=file, key="tyre", expected="tyre: TYRE.yaml here or in the "
+                         "drive scenario")
+    tyre = load_tyre(tyre_file)
+    grid = build_grid(tyre, pitch=scenario["grid"]["pitch"], rows=scenario["grid"]["rows"])
+    wheels = scenario["wheels"]
+    scale = grid.n_theta * grid.y_centres.size / _REFERENCE_BRUSHES
+    laps = 1.0
+    if scenario["mileage"] is not None:
+        from scenarios.mileage_run import mileage_plan
+
+        intervals = len(mileage_plan(scenario["mileage"], drive["track"].length).spans())
+        laps += intervals * (2 if scenario["mileage"]["compare"] else 1)
+    if scenario["coupling"] == "coupled":
+        brush = lap * scale * len(wheels) / 4 / COUPLED_REAL_TIME_FACTOR
+    else:
+        brush = laps * lap * scale * len(wheels) / BRUSH_REAL_TIME_FACTOR / max(
+            1, min(workers, len(wheels)))
+    what = (f"brush tyre {tyre.name} ({grid.n_theta} x {grid.y_centres.size} brushes) on "
+            f"{', '.join(wheels)}, {scenario['coupling']}")
+    if scenario["mileage"] is not None:
+        what += (f", {scenario['mileage']['distance'] / 1e3:g} km of mileage ({laps - 1:.0f} "
+                 f"laps simulated) with {scenario['mileage']['feedback']} feedback")
+    lines.append((what, brush))
+    return lines
+
+
+@app.command("check")
+def check(file: Path = typer.Argument(..., help="a run or drive scenario, or a tyre, vehicle "
+                                      "or track file"),
+          workers: int = typer.Option(default_workers(), "--workers", min=1,
+                                      help=WORKERS_HELP + ", for the estimate"),
+          ) -> None:
+    """Validate every file FILE reaches (nothing is run) and estimate what a run would cost."""
+    lines = check_file(file, workers)
+    typer.echo(f"{file}: valid")
+    for text, seconds in lines:
+        cost = f" (about {_duration(seconds)})" if seconds > 0.5 else ""
+        typer.echo(f"  {text}{cost}")
+    total = sum(seconds for _, seconds in lines)
+    if total > 0.5:
+        typer.echo(f"estimated wall time with {workers} worker(s): {_duration(total)}, on a "
+                   "two-core machine like the one the docs were measured on")
+
+
+def _duration(seconds: float) -> str:
+    if seconds < 90:
+        return f"{seconds:.0f} s"
+    if seconds < 5400:
+        return f"{seconds / 60:.0f} min"
+    return f"{seconds / 3600:.1f} h"
