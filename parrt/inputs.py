@@ -145,3 +145,15 @@ def as_float(value: Any, *, file: str | Path | None, key: str, line: int | None)
         raise InputError(f"got {value!r}", file=file, key=key, line=line,
                          expected="a finite number")
     return number
+
+
+def read_text(mapping: Mapping, key: str, default: str, *, file: str | Path | None,
+              what: str = "a name") -> str:
+    """``mapping[key]`` as non-empty text (a name, a description), or ``default`` if absent."""
+    if key not in mapping:
+        return default
+    value = mapping[key]
+    if not isinstance(value, str) or not value.strip():
+        raise InputError(f"got {value!r}", file=file, key=key, line=key_line(mapping, key),
+                         expected=f"{what} as text")
+    return value

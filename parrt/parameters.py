@@ -26,6 +26,7 @@ from parrt.inputs import (
     key_line,
     load_yaml,
     mapping_line,
+    read_text,
     require_mapping,
 )
 
@@ -275,7 +276,7 @@ class TyreParameters:
         laws = [_validate_law(slot, require_mapping(data[slot], file=file, key=slot,
                                                     line=key_line(data, slot)), file=file)
                 for slot in LAW_SECTIONS]
-        name = str(data.get("name", Path(file).stem if file else "tyre"))
+        name = read_text(data, "name", Path(file).stem if file else "tyre", file=file)
         return cls(name, values, *laws)
 
 

@@ -21,13 +21,14 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import os
 from pathlib import Path
 from typing import Any
 
 import typer
 
 from parrt.files import check_output_directory
-from parrt.inputs import InputError, check_keys, key_line, load_yaml, mapping_line
+from parrt.inputs import InputError, check_keys, key_line, load_yaml, mapping_line, read_text
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers
 
@@ -41,7 +42,8 @@ def _path(data: Any, key: str, file: Path) -> Path:
         raise InputError(f"got {value!r}", file=file, key=key, line=key_line(data, key),
                          expected="a file name")
     path = Path(value)
-    path = path if path.is_absolute() else file.parent / path
+    # normalised, so messages name tracks/x.yaml rather than vehicles/../tracks/x.yaml
+    path = path if path.is_absolute() else Path(os.path.normpath(file.parent / path))
     if not path.is_file():
         raise InputError(f"file not found: {path}", file=file, key=key, line=key_line(data, key),
                          expected="an existing file (relative to the scenario)")
@@ -91,7 +93,7 @@ def read_drive_scenario(file: str | Path) -> dict[str, Any]:
         "driver": DriverParameters.from_dict(data["driver"], file=file),
         "settings": SimulationSettings.from_dict(data["simulation"], file=file),
         "tyre_file": None, "table_file": None, "data": data,
-        "name": str(data.get("name", file.stem))}
+        "name": read_text(data, "name", file.stem, file=file)}
     if given[0] == "tyre_table":
         out["table_file"] = _path(data, "tyre_table", file)
     else:

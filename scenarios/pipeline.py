@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import base64
 import hashlib
+import os
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -26,7 +27,15 @@ import numpy as np
 import xarray as xr
 
 from parrt.files import atomic_output, compressed_encoding
-from parrt.inputs import InputError, as_float, check_keys, closest, key_line, load_yaml
+from parrt.inputs import (
+    InputError,
+    as_float,
+    check_keys,
+    closest,
+    key_line,
+    load_yaml,
+    read_text,
+)
 from parrt.parameters import INTEGER_PARAMETERS, load_tyre, read_parameter
 from scenarios.mileage_run import load_mileage
 from scenarios.run_modes import COUPLING, LapRun, Progress, WheelPool
@@ -48,7 +57,7 @@ def load_run_scenario(file: str | Path) -> dict[str, Any]:
     file = Path(file)
     data = load_yaml(file)
     check_keys(data, SCENARIO_KEYS, file=file, section="", required=("drive", "wheels", "chunk"))
-    drive = file.parent / str(data["drive"])
+    drive = Path(os.path.normpath(file.parent / str(data["drive"])))
     if not drive.is_file():
         raise InputError(f"no file {drive}", file=file, key="drive", line=key_line(data, "drive"),
                          expected="a `parrt drive` scenario file, relative to this one")
@@ -59,7 +68,7 @@ def load_run_scenario(file: str | Path) -> dict[str, Any]:
                          line=key_line(data, "chunk"), expected="1e-4 <= chunk <= 0.05 s")
     tyre = None
     if "tyre" in data:
-        tyre = file.parent / str(data["tyre"])
+        tyre = Path(os.path.normpath(file.parent / str(data["tyre"])))
         if not tyre.is_file():
             raise InputError(f"no file {tyre}", file=file, key="tyre",
                              line=key_line(data, "tyre"), expected="a tyre parameter file")
@@ -74,7 +83,7 @@ def load_run_scenario(file: str | Path) -> dict[str, Any]:
                          "replay the lap's hub histories on the worn brush tyre alone; a "
                          "coupled lap would need the car driven anew on the worn tyres)")
     text = file.read_text(encoding="utf-8")
-    return {"file": file, "name": str(data.get("name", file.stem)), "drive": drive, "tyre": tyre,
+    return {"file": file, "name": read_text(data, "name", file.stem, file=file), "drive": drive, "tyre": tyre,
             "wheels": wheels, "chunk": chunk, "coupling": coupling,
             "grid": _load_grid(data, file), "mileage": mileage, "text": text,
             "hash": hashlib.sha256(text.encode()).hexdigest()[:16]}

@@ -48,7 +48,7 @@ def _value(kind: str, value: Any, *, file: str | Path | None, key: str, line: in
            expected: str) -> float:
     """Parse an extra key of a section kind by its declared type."""
     if kind == "direction":
-        if value not in DIRECTIONS:
+        if not isinstance(value, str) or value not in DIRECTIONS:
             raise InputError(f"got {value!r}", file=file, key=key, line=line, expected=expected,
                              suggestions=closest(str(value), DIRECTIONS))
         return DIRECTIONS[value]

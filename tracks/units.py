@@ -49,7 +49,10 @@ def parse_speed(value: Any, *, file: str | Path | None = None, key: str | None =
     if isinstance(value, bool):
         raise InputError(f"got {value!r}", file=file, key=key, line=line, expected=_EXPECTED)
     if isinstance(value, int | float):
-        speed = float(value)
+        try:
+            speed = float(value)
+        except OverflowError:  # an integer beyond any float
+            speed = math.inf
     elif isinstance(value, str):
         match = _SPEED.match(value)
         if match is None:

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from parrt.inputs import InputError, key_line, load_yaml
+from parrt.inputs import InputError, key_line, load_yaml, read_text
 from parrt.parameters import Parameter
 from vehicle import kernels as vk
 from vehicle.schema import read_groups
@@ -150,8 +150,9 @@ class VehicleParameters:
     def from_dict(cls, data: Mapping, *, file: str | Path | None = None) -> VehicleParameters:
         """Validate a mapping as read from a vehicle YAML file."""
         values = read_groups(data, GROUPS, file=file, extra=("name", "description"))
-        name = str(data.get("name", Path(file).stem if file else "vehicle"))
-        return cls.from_values(name, values, str(data.get("description", "")), file, data)
+        name = read_text(data, "name", Path(file).stem if file else "vehicle", file=file)
+        description = read_text(data, "description", "", file=file, what="a description")
+        return cls.from_values(name, values, description, file, data)
 
     # ---- derived quantities ---------------------------------------------------------------
     @property
