@@ -15,6 +15,7 @@ plus the optional sections ``csv`` (header_line, skip_lines, delimiter, decimal)
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,7 +26,7 @@ import pandas as pd
 import xarray as xr
 
 from diagnose.channels import WHEELS, spec
-from diagnose.recording import Recording, load_netcdf
+from diagnose.recording import Recording, RecordingWarning, load_netcdf
 from diagnose.units import to_si
 from parrt.inputs import (
     InputError,
@@ -244,6 +245,11 @@ def _mdf_signals(mdf: Any, cmap: ColumnMap | None, path: Path) -> list[tuple[Ent
             raise InputError("no signal is named as a recording channel and no column map was "
                              "given", file=path, expected="a column map, or signals named e.g. "
                              "vx, yaw_rate, Fz_LF; the file holds " + ", ".join(names[:20]))
+        used = {e.column for e in entries}
+        ignored = [n for n in names if n not in used and n.lower() not in ("time", "t")]
+        if ignored:
+            warnings.warn(f"{path}: signals not named as channels, ignored (give a column map "
+                          "to use them): " + ", ".join(ignored), RecordingWarning, stacklevel=3)
     else:
         entries = list(cmap.entries)
     found = []
@@ -301,14 +307,21 @@ def load_mdf(path: str | Path, column_map: Mapping | str | Path | None = None) -
     else:
         fastest = min((s for _, s in signals), key=lambda s: np.median(np.diff(s.timestamps)))
         stamps = fastest.timestamps
-        time = stamps[(stamps >= start) & (stamps <= end)]
+        # stamps equal to the span's ends up to rounding belong to it
+        slack = 1e-6 * float(np.median(np.diff(stamps)))
+        time = stamps[(stamps >= start - slack) & (stamps <= end + slack)]
     time_entry = Entry("time", "master", "s", None, None)
     columns: dict[Entry, np.ndarray] = {time_entry: time}
     file = cmap.file if cmap else str(path)
     for entry, signal in signals:
         unit = entry.unit if entry.unit is not None else (signal.unit or None)
         entry = Entry(entry.channel, entry.column, unit, entry.wheel, entry.line)
-        values = np.interp(time, signal.timestamps, np.asarray(signal.samples, dtype=float))
+        try:
+            samples = np.asarray(signal.samples, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError(f"signal '{entry.column}' (channel '{entry.channel}') is not "
+                             "numeric", file=path, key=entry.channel) from None
+        values = np.interp(time, signal.timestamps, samples)
         columns[entry] = to_si(values, unit, spec(entry.channel).quantity, file=file,
                                channel=entry.channel, column=entry.column,
                                key=f"{entry.channel}.unit", line=entry.line)
