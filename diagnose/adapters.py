@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +44,8 @@ SECTIONS = {"csv": ("header_line", "skip_lines", "delimiter", "decimal"), "mdf":
 ENTRY_KEYS = ("column", "unit", "wheel")
 SUFFIXES = {".nc": "netcdf", ".nc4": "netcdf", ".cdf": "netcdf", ".csv": "csv", ".txt": "csv",
             ".tsv": "csv", ".mf4": "mdf", ".mdf": "mdf"}
+#: Units of a CSV time column holding dates and times (counted in seconds from the first row).
+DATETIME_UNITS = ("datetime", "iso8601")
 MDF_INSTALL = "pip install 'parrt[mdf]' (or: pip install 'asammdf>=7')"
 
 
@@ -207,6 +209,10 @@ def load_csv(path: str | Path, column_map: Mapping | str | Path) -> Recording:
         if spec(entry.channel).quantity is None:
             columns[entry] = _convert(entry, text.fillna("").to_numpy(), str(path), cmap)
             continue
+        if entry.channel == "time" and str(entry.unit).strip() in DATETIME_UNITS:
+            columns[entry], start = _datetime_seconds(text, entry, path, first_line)
+            cmap = replace(cmap, attributes={**cmap.attributes, "start_time": start})
+            continue
         if decimal != ".":
             text = text.str.replace(decimal, ".", regex=False)
         numbers = pd.to_numeric(text, errors="coerce")
@@ -219,6 +225,24 @@ def load_csv(path: str | Path, column_map: Mapping | str | Path) -> Recording:
         columns[entry] = _convert(entry, numbers.to_numpy(dtype=float), str(path), cmap)
     return Recording(_assemble(cmap, row, columns, str(path)), source=str(path),
                      first_line=first_line)
+
+
+def _datetime_seconds(text: pd.Series, entry: Entry, path: Path, first_line: int
+                      ) -> tuple[np.ndarray, str]:
+    """Seconds from the first row of a column of dates and times, and that first instant."""
+    stamps = pd.to_datetime(text, errors="coerce", format="mixed")
+    bad = np.flatnonzero(stamps.isna().to_numpy() & text.notna().to_numpy())
+    if bad.size:
+        raise InputError(f"column '{entry.column}' (channel 'time'): {text.iloc[bad[0]]!r} is "
+                         "not a date and time", file=path, key="time",
+                         line=first_line + int(bad[0]), expected="ISO 8601, e.g. "
+                         "2024-05-01T10:00:00.040")
+    first = stamps.dropna().iloc[0] if stamps.notna().any() else None
+    if first is None:
+        raise InputError(f"column '{entry.column}' (channel 'time') holds no time", file=path,
+                         key="time")
+    seconds = (stamps - first).dt.total_seconds().to_numpy(dtype=float)
+    return seconds, first.isoformat()
 
 
 def _import_asammdf() -> Any:

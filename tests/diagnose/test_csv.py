@@ -81,3 +81,16 @@ def test_round_trip_csv_to_netcdf(write_csv, tmp_path):
     for name in ("vx", "ax", "steer", "Fz", "tread_temperature"):
         assert np.array_equal(again.channel(name), recording.channel(name), equal_nan=True)
     assert again.wheels_of("tread_temperature") == ("LF",)
+
+
+def test_hand_wheel_steer_with_the_ratio_and_dates_as_time(write_csv):
+    lines = ["when,hw", "2024-05-01T10:00:00.000,0", "2024-05-01T10:00:00.040,90",
+             "2024-05-01T10:00:01.040,-180"]
+    cmap = {"attributes": {"steering_ratio": 15.0},
+            "time": {"column": "when", "unit": "datetime"},
+            "steer_hand": {"column": "hw", "unit": "deg"}}
+    recording = load_recording(write_csv(lines), cmap)
+    assert np.allclose(recording.channel("time"), [0.0, 0.04, 1.04])
+    assert recording.dataset.attrs["start_time"] == "2024-05-01T10:00:00"
+    # 90 deg at the hand wheel over a ratio of 15: 6 deg at the road wheels
+    assert np.allclose(recording.channel("steer"), np.deg2rad([0.0, 6.0, -12.0]))

@@ -123,3 +123,13 @@ def test_no_warning_for_a_clean_recording():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert Recording(vehicle_dataset()).notes == ()
+
+
+def test_cf_time_with_a_reference_date_is_read_as_seconds(tmp_path):
+    ds = vehicle_dataset(n=3)
+    ds["time"] = ("time", [10.0, 10.5, 11.0], {"units": "seconds since 2024-05-01 10:00:00"})
+    path = tmp_path / "since.nc"
+    ds.to_netcdf(path)
+    recording = load_recording(path)
+    assert np.array_equal(recording.channel("time"), [10.0, 10.5, 11.0])
+    assert recording.duration == 1.0
