@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from diagnose.channels import WHEELS, spec
+from diagnose.channels import WHEELS, spec, wheel_suggestions
 from diagnose.recording import Recording, RecordingWarning, load_netcdf
 from diagnose.units import to_si
 from parrt.inputs import (
@@ -103,7 +103,7 @@ def parse_column_map(column_map: Mapping | str | Path, *, default_file: str) -> 
             if wheel is not None and str(wheel) not in WHEELS:
                 raise InputError(f"unknown wheel '{wheel}'", file=file, key=f"{name}.wheel",
                                  line=item_line, expected="one of " + ", ".join(WHEELS),
-                                 suggestions=closest(str(wheel), WHEELS))
+                                 suggestions=wheel_suggestions(str(wheel)))
             entry = Entry(name, str(item["column"]), item.get("unit"),
                           None if wheel is None else str(wheel), item_line)
             if any((e.channel, e.wheel) == (entry.channel, entry.wheel) for e in entries):

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 from diagnose.units import SI_UNIT
+from parrt.inputs import closest
 from parrt.registry import Registry
 
 #: Wheel labels in schema order.
@@ -198,6 +199,13 @@ REQUIRED_FOR_DIM: dict[str, tuple[str, ...]] = {
 }
 
 
+def wheel_suggestions(label: str) -> list[str]:
+    """Near-miss wheel labels; the front-first spelling (FL, RR as rear right, ...) first."""
+    swapped = str(label).upper()[::-1]
+    near = closest(str(label), WHEELS)
+    return [swapped] + [w for w in near if w != swapped] if swapped in WHEELS else near
+
+
 def spec(name: str, *, file: str | None = None, key: str | None = None,
          line: int | None = None) -> Channel:
     """The declaration of channel ``name``; an unknown name is an InputError with near misses."""
@@ -207,3 +215,37 @@ def spec(name: str, *, file: str | None = None, key: str | None = None,
 def all_channels() -> list[Channel]:
     """Every declared channel, in declaration order."""
     return [CHANNELS.get(name) for name in _ORDER]
+
+
+def _number(value: float) -> str:
+    if math.isinf(value):
+        return "-" if value < 0 else "+"
+    return f"{value:g}"
+
+
+def schema_markdown() -> str:
+    """The schema as Markdown tables (docs/recordings.md holds this text)."""
+    groups = (("Coordinates", lambda c: c.name in COORDINATES),
+              ("Vehicle channels (dims `time`)", lambda c: c.dims == TIME
+               and c.name not in COORDINATES),
+              ("Wheel channels (dims `time` x `wheel`)", lambda c: c.dims == TIME_WHEEL),
+              ("Wear measurements", lambda c: c.dims[0] in ("checkpoint", "cycle")
+               and c.name not in COORDINATES))
+    lines: list[str] = []
+    for title, member in groups:
+        lines += [f"#### {title}", "",
+                  "| channel | unit | dims | sign convention / meaning | plausible range | why |",
+                  "|---|---|---|---|---|---|"]
+        for c in all_channels():
+            if not member(c):
+                continue
+            unit = f"`{c.unit}`" if c.quantity else "label"
+            low, high = c.valid_range
+            span = "" if c.quantity is None or math.isinf(low) and math.isinf(high) \
+                else f"[{_number(low)}, {_number(high)}]"
+            standard = f" (CF `{c.standard_name}`)" if c.standard_name else ""
+            meaning = f"{c.long_name}{standard}: {c.sign}".replace("|", "\\|")
+            lines.append(f"| `{c.name}` | {unit} | {' x '.join(c.dims)} | {meaning} | {span} | "
+                         f"{c.range_reason if span else ''} |")
+        lines.append("")
+    return "\n".join(lines)

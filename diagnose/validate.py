@@ -19,9 +19,10 @@ from diagnose.channels import (
     WHEELS,
     Channel,
     spec,
+    wheel_suggestions,
 )
 from diagnose.units import to_si
-from parrt.inputs import InputError, closest
+from parrt.inputs import InputError
 
 CONVENTIONS = "CF-1.10"
 #: Plausible steering ratios (hand-wheel over road-wheel angle) [-].
@@ -90,6 +91,9 @@ def _check_dims_and_units(variable: xr.Variable, declared: Channel, source: str
     si = to_si(raw, variable.attrs.get("units"), declared.quantity, file=source,
                channel=declared.name, key=declared.name)
     attrs["units"] = declared.unit
+    if declared.name == "time" and " since " in str(variable.attrs.get("units")):
+        # the reference of CF time ("seconds since 2024-05-01 10:00") survives as an attribute
+        attrs["time_origin"] = str(variable.attrs["units"]).split(" since ", 1)[1].strip()
     kept = {k: v for k, v in variable.attrs.items()
             if k not in ("units", "long_name", "standard_name", "_FillValue")}
     return xr.Variable(variable.dims, si, {**kept, **attrs}).transpose(*declared.dims)
@@ -122,7 +126,7 @@ def _check_wheels(ds: xr.Dataset, source: str) -> None:
         if label not in WHEELS:
             raise InputError(f"unknown wheel '{label}'", file=source, key="wheel",
                              expected="one of " + ", ".join(WHEELS),
-                             suggestions=closest(label, WHEELS))
+                             suggestions=wheel_suggestions(label))
     if len(set(labels)) != len(labels):
         raise InputError("a wheel is listed twice: " + ", ".join(labels), file=source,
                          key="wheel", expected="each wheel once")

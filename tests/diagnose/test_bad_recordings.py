@@ -87,7 +87,7 @@ def test_unknown_wheel_label(write_csv):
     path = write_csv(["t,f", "0,4", "1,4"])
     message = error_of(path, {**{"time": MAP["time"]},
                               "Fz": {"column": "f", "wheel": "FL", "unit": "kN"}})
-    assert "unknown wheel 'FL'" in message and "'LF'" in message
+    assert "unknown wheel 'FL'" in message and "did you mean 'LF'" in message
 
 
 def test_wheel_channel_without_wheel(write_csv):

@@ -83,3 +83,12 @@ def test_unknown_channel_suggests_the_near_miss():
     with pytest.raises(InputError) as err:
         spec("yawrate", file="run.nc", key="yawrate")
     assert "yaw_rate" in err.value.suggestions
+
+
+def test_docs_hold_the_schema_tables_of_the_registry():
+    from pathlib import Path
+
+    from diagnose.channels import schema_markdown
+
+    docs = (Path(__file__).parents[2] / "docs" / "recordings.md").read_text(encoding="utf-8")
+    assert schema_markdown() in docs
