@@ -4,8 +4,10 @@ Recordings (docs/recordings.md): :class:`Recording`, :func:`load_recording`, the
 registry :data:`CHANNELS`.
 """
 
-from diagnose.adapters import load_csv, load_mdf, load_recording, parse_column_map
+from diagnose.adapters import load_csv, load_recording
 from diagnose.channels import CHANNELS, MAX_NAN_FRACTION, WHEELS, Channel, all_channels
+from diagnose.column_map import parse_column_map
+from diagnose.mdf import load_mdf
 from diagnose.recording import Recording, RecordingWarning, load_netcdf
 
 __all__ = ["CHANNELS", "MAX_NAN_FRACTION", "WHEELS", "Channel", "Recording", "RecordingWarning",

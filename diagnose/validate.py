@@ -206,6 +206,10 @@ def _check_nan(ds: xr.Dataset, declared: Channel, values: np.ndarray, source: st
     nan = ~np.isfinite(values)
     if not nan.any():
         return None
+    if declared.name in COORDINATES:
+        first = int(np.flatnonzero(nan.ravel())[0])
+        raise InputError(f"coordinate '{declared.name}' is NaN at index {first}", file=source,
+                         key=declared.name, expected="a finite value everywhere")
     if "time" not in declared.dims:
         # wear measurements: a point not measured is NaN; nothing measured at all is an error
         if nan.all():
