@@ -30,12 +30,12 @@ _TIME_CHANNELS = tuple(c.name for c in all_channels()
 _WHEEL_CHANNELS = tuple(c.name for c in all_channels() if c.dims == TIME_WHEEL)
 
 
-def _import_asammdf() -> Any:
+def _import_asammdf(path: Path) -> Any:
     try:
         import asammdf
     except ImportError:
-        raise InputError("reading MDF4 needs the optional package asammdf", expected=MDF_INSTALL
-                         ) from None
+        raise InputError("reading MDF4 needs the optional package asammdf", file=path,
+                         expected=MDF_INSTALL) from None
     return asammdf
 
 
@@ -86,7 +86,7 @@ def load_mdf(path: str | Path, column_map: Mapping | str | Path | None = None) -
     linearly (no anti-alias filter: a much faster signal should be averaged first).
     """
     path = Path(path)
-    asammdf = _import_asammdf()
+    asammdf = _import_asammdf(path)
     if not path.is_file():
         raise InputError("file not found", file=path)
     cmap = None if column_map is None else parse_column_map(column_map, default_file=str(path))

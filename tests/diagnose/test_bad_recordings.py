@@ -203,3 +203,69 @@ def test_unknown_suffix_and_missing_map(tmp_path, write_csv):
     assert "needs a column map" in error_of(write_csv(csv_lines([0, 1], [90, 90])))
     assert error_of(tmp_path / "absent.nc") == f"{tmp_path / 'absent.nc'}: file not found"
 
+
+
+# --- structure ------------------------------------------------------------------------------
+def test_wrong_dims(tmp_path):
+    ds = vehicle_dataset(n=3)
+    ds["Fz"] = ("time", [4.0, 4.0, 4.0], {"units": "kN"})
+    with pytest.raises(InputError) as err:
+        Recording(ds, source="car.nc")
+    assert str(err.value) == ("car.nc: key 'Fz': channel 'Fz' has dims (time) (expected dims "
+                              "(time, wheel))")
+
+
+def test_wheel_listed_twice_and_front_first_label():
+    ds = vehicle_dataset(n=3).assign_coords(wheel=["LF", "LF"])
+    with pytest.raises(InputError, match="a wheel is listed twice: LF, LF"):
+        Recording(ds, source="car.nc")
+    ds = vehicle_dataset(n=3).assign_coords(wheel=["LF", "RL"])
+    with pytest.raises(InputError, match="unknown wheel 'RL'.*did you mean 'LR'"):
+        Recording(ds, source="car.nc")
+
+
+def test_values_on_a_wheel_declared_not_recorded():
+    ds = vehicle_dataset(n=3)
+    ds["Fz"].attrs["wheels_recorded"] = "LF"
+    with pytest.raises(InputError, match="channel 'Fz' has values on wheel RR, which "
+                                         "wheels_recorded leaves out"):
+        Recording(ds, source="car.nc")
+
+
+def test_implausible_steering_ratio():
+    ds = vehicle_dataset(n=3)
+    ds["steer_hand"] = ("time", [0.0, 1.0, 2.0], {"units": "deg"})
+    ds.attrs["steering_ratio"] = 0.06  # a road-wheel over hand-wheel ratio, inverted
+    with pytest.raises(InputError, match="steering_ratio 0.06 is not plausible"):
+        Recording(ds, source="car.nc")
+
+
+def test_coordinate_with_nan_and_odometer_going_back():
+    depth = np.full((2, 1, 2), 8.0)
+    base = {"tread_depth": (("checkpoint", "wheel", "y"), depth, {"units": "mm"})}
+    coords = {"wheel": ("wheel", ["LF"]), "y": ("y", [-0.05, np.nan], {"units": "m"}),
+              "odometer": ("checkpoint", [0.0, 1000.0], {"units": "km"})}
+    with pytest.raises(InputError, match="depth.nc: key 'y': coordinate 'y' is NaN at index 1"):
+        Recording(xr.Dataset(base, coords), source="depth.nc")
+    coords["y"] = ("y", [-0.05, 0.05], {"units": "m"})
+    coords["odometer"] = ("checkpoint", [1000.0, 0.0], {"units": "km"})
+    with pytest.raises(InputError, match="odometer decreases"):
+        Recording(xr.Dataset(base, coords), source="depth.nc")
+
+
+def test_tread_depth_and_mixed_rows_are_not_tables(write_csv):
+    path = write_csv(["t,d,m", "0,8,1", "1,8,1"])
+    message = error_of(path, {"time": MAP["time"],
+                              "tread_depth": {"column": "d", "wheel": "LF", "unit": "mm"}})
+    assert "channel 'tread_depth' (dims checkpoint x wheel x y) cannot be read from a table" \
+        in message
+    message = error_of(path, {"time": MAP["time"],
+                              "mass_loss": {"column": "m", "wheel": "LF", "unit": "g"}})
+    assert "a column map mixes time channels and cycle channels" in message
+
+
+def test_bad_csv_option_names_the_map_key(write_csv):
+    path = write_csv(csv_lines([0, 1], [90, 90]))
+    assert error_of(path, {**MAP, "csv": {"header_line": 0}}).startswith(
+        f"{path}: key 'csv.header_line': got 0 (expected a whole number >= 1)")
+    assert "key 'csv.header'" in error_of(path, {**MAP, "csv": {"header": 2}})

@@ -15,7 +15,8 @@ def test_missing_asammdf_tells_how_to_install(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "asammdf", None)  # import asammdf now raises ImportError
     with pytest.raises(InputError) as err:
         load_recording(tmp_path / "run.mf4")
-    assert "needs the optional package asammdf" in str(err.value)
+    assert str(err.value).startswith(f"{tmp_path / 'run.mf4'}: reading MDF4 needs the optional "
+                                     "package asammdf")
     assert "pip install 'parrt[mdf]'" in str(err.value)
 
 
