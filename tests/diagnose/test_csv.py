@@ -94,3 +94,29 @@ def test_hand_wheel_steer_with_the_ratio_and_dates_as_time(write_csv):
     assert recording.dataset.attrs["start_time"] == "2024-05-01T10:00:00"
     # 90 deg at the hand wheel over a ratio of 15: 6 deg at the road wheels
     assert np.allclose(recording.channel("steer"), np.deg2rad([0.0, 6.0, -12.0]))
+
+
+def test_race_car_log_at_25_hz_with_partial_channels(write_csv):
+    # 60 s at 25 Hz with logger jitter; speed 50 + 20 sin(2 pi t / 20) m/s, up to 70 m/s,
+    # written in km/h; distance = integral = 50 * 60 m (three whole periods of the sine)
+    rng = np.random.default_rng(3)
+    time = np.arange(1501) * 0.04 + rng.uniform(-0.004, 0.004, 1501)
+    time[0], time[-1] = 0.0, 60.0
+    speed = 50.0 + 20.0 * np.sin(2 * np.pi * time / 20.0)
+    lines = ["Time,Speed,Throttle,Brake F,WS FL,WS RR"]
+    lines += [f"{t:.4f},{3.6 * v:.3f},{55.0:.1f},{0.0:.1f},{3.6 * v:.3f},{3.6 * v:.3f}"
+              for t, v in zip(time, speed, strict=True)]
+    cmap = {"time": {"column": "Time", "unit": "s"},
+            "vx": {"column": "Speed", "unit": "km/h"},
+            "throttle": {"column": "Throttle", "unit": "%"},
+            "brake_pressure": {"column": "Brake F", "unit": "bar"},
+            "wheel_linear_speed": [{"column": "WS FL", "wheel": "LF", "unit": "km/h"},
+                                   {"column": "WS RR", "wheel": "RR", "unit": "km/h"}]}
+    recording = load_recording(write_csv(lines), cmap)
+    assert recording.duration == 60.0
+    assert recording.channel("vx").max() == pytest.approx(70.0, abs=1e-3)
+    # trapezoid error <= (h^2 / 12) T max|v''| = (0.044^2 / 12) 60 s 1.97 m/s3 = 0.02 m
+    assert recording.distance == pytest.approx(3000.0, abs=0.1)
+    assert np.allclose(recording.channel("throttle"), 0.55)
+    assert recording.wheels == ("LF", "RR")
+    assert not recording.has("yaw_rate") and not recording.has("Fz")
