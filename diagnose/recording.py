@@ -101,10 +101,14 @@ class Recording:
             values = ds["mass_loss"] / ds["cycle_distance"]
         values = values.transpose(*declared.dims)
         if wheel is not None:
-            if wheel not in self.wheels:
+            recorded = self.wheels_of(name)
+            if "wheel" not in declared.dims:
+                raise InputError(f"channel '{name}' is not a wheel channel", file=self.source,
+                                 key=name, expected="no wheel")
+            if wheel not in recorded:
                 raise InputError(f"no wheel '{wheel}' for channel '{name}'", file=self.source,
-                                 key=name, expected="one of " + ", ".join(self.wheels),
-                                 suggestions=closest(wheel, self.wheels))
+                                 key=name, expected="one of " + ", ".join(recorded),
+                                 suggestions=closest(wheel, recorded))
             values = values.sel(wheel=wheel)
         array = np.array(values.values)
         array.flags.writeable = False
@@ -119,9 +123,11 @@ class Recording:
 
     def wheels_of(self, name: str) -> tuple[str, ...]:
         """Wheels a wheel channel was recorded on (attribute ``wheels_recorded``, else all)."""
-        if name not in self.dataset.data_vars or "wheel" not in self.dataset[name].dims:
+        if "wheel" not in spec(name).dims or not self.has(name):
             return ()
-        recorded = self.dataset[name].attrs.get("wheels_recorded")
+        source = {"mass_loss": "mass_loss_rate", "mass_loss_rate": "mass_loss"}.get(name, name)
+        source = name if name in self.dataset else source
+        recorded = self.dataset[source].attrs.get("wheels_recorded")
         return tuple(str(recorded).split()) if recorded is not None else self.wheels
 
     @property

@@ -133,3 +133,14 @@ def test_cf_time_with_a_reference_date_is_read_as_seconds(tmp_path):
     recording = load_recording(path)
     assert np.array_equal(recording.channel("time"), [10.0, 10.5, 11.0])
     assert recording.duration == 1.0
+
+
+def test_wheel_selection_errors():
+    ds = vehicle_dataset(n=3)
+    ds["Fx"] = (("time", "wheel"), [[1.0, np.nan]] * 3, {"units": "kN", "wheels_recorded": "LF"})
+    recording = Recording(ds, source="car.nc")
+    assert recording.wheels_of("Fx") == ("LF",) and recording.wheels_of("Fz") == ("LF", "RR")
+    with pytest.raises(InputError, match="no wheel 'RR' for channel 'Fx'"):
+        recording.channel("Fx", wheel="RR")
+    with pytest.raises(InputError, match="channel 'vx' is not a wheel channel"):
+        recording.channel("vx", wheel="LF")
