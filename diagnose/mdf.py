@@ -112,6 +112,9 @@ def load_mdf(path: str | Path, column_map: Mapping | str | Path | None = None) -
     rate = (cmap.options.get("mdf", {}).get("rate") if cmap else None)
     if rate is not None:
         rate = as_float(rate, file=cmap.file, key="mdf.rate", line=None)
+        if rate <= 0:
+            raise InputError(f"got {rate:g}", file=cmap.file, key="mdf.rate",
+                             expected="a sampling rate > 0 [Hz]")
         time = start + np.arange(int(np.floor((end - start) * rate + 1e-9)) + 1) / rate
     else:
         fastest = min((s for _, s in signals), key=lambda s: np.median(np.diff(s.timestamps)))

@@ -3,6 +3,8 @@ or is masked with a warning saying how much was dropped."""
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -269,3 +271,12 @@ def test_bad_csv_option_names_the_map_key(write_csv):
     assert error_of(path, {**MAP, "csv": {"header_line": 0}}).startswith(
         f"{path}: key 'csv.header_line': got 0 (expected a whole number >= 1)")
     assert "key 'csv.header'" in error_of(path, {**MAP, "csv": {"header": 2}})
+
+
+def test_missing_asammdf_tells_how_to_install(tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "asammdf", None)  # import asammdf now raises ImportError
+    with pytest.raises(InputError) as err:
+        load_recording(tmp_path / "run.mf4")
+    assert str(err.value).startswith(f"{tmp_path / 'run.mf4'}: reading MDF4 needs the optional "
+                                     "package asammdf")
+    assert "pip install 'parrt[mdf]'" in str(err.value)

@@ -2,23 +2,11 @@
 
 from __future__ import annotations
 
-import sys
-
 import numpy as np
 import pytest
 
 from diagnose import load_recording
 from parrt.inputs import InputError
-
-
-def test_missing_asammdf_tells_how_to_install(tmp_path, monkeypatch):
-    monkeypatch.setitem(sys.modules, "asammdf", None)  # import asammdf now raises ImportError
-    with pytest.raises(InputError) as err:
-        load_recording(tmp_path / "run.mf4")
-    assert str(err.value).startswith(f"{tmp_path / 'run.mf4'}: reading MDF4 needs the optional "
-                                     "package asammdf")
-    assert "pip install 'parrt[mdf]'" in str(err.value)
-
 
 asammdf = pytest.importorskip("asammdf", reason="asammdf not installed: the MDF4 adapter is "
                               "the optional extra parrt[mdf]")
@@ -73,3 +61,12 @@ def test_missing_signal_suggests_the_near_miss(tmp_path):
     assert str(err.value).startswith(f"{path}: key 'vx': signal 'V_x' (channel 'vx') is not in "
                                      "the file")
     assert "'v_x'" in str(err.value)
+
+
+def test_unreadable_file_and_bad_rate(tmp_path):
+    broken = tmp_path / "broken.mf4"
+    broken.write_bytes(b"not an MDF file at all")
+    with pytest.raises(InputError, match="broken.mf4: not a readable MDF4 file"):
+        load_recording(broken, MAP)
+    with pytest.raises(InputError, match="key 'mdf.rate': got -5"):
+        load_recording(write_mdf(tmp_path / "run.mf4"), {**MAP, "mdf": {"rate": -5}})
