@@ -79,7 +79,7 @@ def _declare(*args: object, **kwargs: object) -> None:
 
 
 # --- coordinates ----------------------------------------------------------------------------
-_declare("time", "time", "time since the start of the recording", TIME, (-_INF, _INF),
+_declare("time", "time", "elapsed time from the recording's origin", TIME, (-_INF, _INF),
          "any origin", "strictly increasing")
 _declare("wheel", None, "wheel label", ("wheel",), _LABEL, "labels",
          "LF, RF, LR, RR (left front, right front, left rear, right rear)")
