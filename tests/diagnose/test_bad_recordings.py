@@ -280,3 +280,15 @@ def test_missing_asammdf_tells_how_to_install(tmp_path, monkeypatch):
     assert str(err.value).startswith(f"{tmp_path / 'run.mf4'}: reading MDF4 needs the optional "
                                      "package asammdf")
     assert "pip install 'parrt[mdf]'" in str(err.value)
+
+
+def test_wear_points_not_measured_are_masked_with_a_note():
+    depth = np.full((1, 1, 4), 8.0)
+    depth[0, 0, 1] = np.nan  # a groove: no depth measured there
+    ds = xr.Dataset({"tread_depth": (("checkpoint", "wheel", "y"), depth, {"units": "mm"})},
+                    coords={"odometer": ("checkpoint", [0.0], {"units": "km"}),
+                            "wheel": ("wheel", ["LF"]),
+                            "y": ("y", [-45.0, -15.0, 15.0, 45.0], {"units": "mm"})})
+    with pytest.warns(RecordingWarning, match="depth.nc: channel 'tread_depth': 1 of 4 values "
+                                              "not measured \\(NaN\\), masked"):
+        Recording(ds, source="depth.nc")
