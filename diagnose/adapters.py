@@ -66,6 +66,20 @@ def _line_count(options: Mapping[str, Any], key: str, default: int, file: str) -
     return value
 
 
+def _read_table(path: Path, delimiter: str, skipped: list[int]) -> pd.DataFrame:
+    """All cells as text; UTF-8 (with or without a byte-order mark), else Latin-1."""
+    for encoding in ("utf-8-sig", "latin-1"):
+        try:
+            return pd.read_csv(path, sep=delimiter, skiprows=skipped, header=0, dtype=str,
+                               skip_blank_lines=False, skipinitialspace=True,
+                               encoding=encoding)
+        except UnicodeDecodeError:
+            continue
+        except (pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+            raise InputError(f"not a readable CSV table ({exc})", file=path) from None
+    raise InputError("not a readable CSV table (neither UTF-8 nor Latin-1)", file=path)
+
+
 def load_csv(path: str | Path, column_map: Mapping | str | Path) -> Recording:
     """Read a CSV table whose columns the map names (rows are time samples or drive cycles)."""
     path = Path(path)
@@ -81,12 +95,11 @@ def load_csv(path: str | Path, column_map: Mapping | str | Path) -> Recording:
     decimal = str(options.get("decimal", "."))
     delimiter = options.get("delimiter", "\t" if path.suffix == ".tsv" else ",")
     skipped = list(range(header_line - 1)) + list(range(header_line, header_line + skip))
-    try:
-        table = pd.read_csv(path, sep=delimiter, skiprows=skipped, header=0, dtype=str,
-                            skip_blank_lines=False, skipinitialspace=True)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise InputError(f"not a readable CSV table ({exc})", file=path) from None
+    table = _read_table(path, delimiter, skipped)
     table.columns = [str(c).strip() for c in table.columns]
+    # blank lines closing the file are no samples (blank lines inside it stay, as missing rows)
+    filled = np.flatnonzero(table.notna().any(axis=1).to_numpy())
+    table = table.iloc[: filled[-1] + 1 if filled.size else 0]
     first_line = header_line + skip + 1
     columns: dict[Entry, np.ndarray] = {}
     for entry in cmap.entries:

@@ -120,3 +120,17 @@ def test_race_car_log_at_25_hz_with_partial_channels(write_csv):
     assert np.allclose(recording.channel("throttle"), 0.55)
     assert recording.wheels == ("LF", "RR")
     assert not recording.has("yaw_rate") and not recording.has("Fz")
+
+
+def test_spreadsheet_export_with_byte_order_mark_latin_1_and_trailing_blank_lines(tmp_path):
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes("\ufefft,v_x\n0,90\n1,90\n\n\n".encode())
+    recording = load_recording(bom, {"time": {"column": "t", "unit": "s"},
+                                     "vx": {"column": "v_x", "unit": "km/h"}})
+    assert np.allclose(recording.channel("vx"), [25.0, 25.0])
+    latin = tmp_path / "latin.csv"
+    latin.write_bytes("t,T pneu °C\n0,25\n1,30\n".encode("latin-1"))
+    recording = load_recording(latin, {"time": {"column": "t", "unit": "s"},
+                                       "tread_temperature": {"column": "T pneu °C",
+                                                             "wheel": "LF", "unit": "degC"}})
+    assert np.allclose(recording.channel("tread_temperature", wheel="LF"), [298.15, 303.15])
