@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+import xarray as xr
 
 from diagnose.channels import spec
 from diagnose.column_map import ColumnMap, Entry, assemble, parse_column_map
@@ -147,6 +148,40 @@ def _datetime_seconds(text: pd.Series, entry: Entry, path: Path, first_line: int
     seconds = (stamps - first).dt.total_seconds().to_numpy(dtype=float)
     return seconds, first.isoformat()
 
+def load_netcdf_mapped(path: str | Path, column_map: Mapping | str | Path) -> Recording:
+    """Read a netCDF file not in the schema: the map names a 1-D variable per channel (and
+    its unit, else the variable's ``units``); rows are time samples or drive cycles."""
+    path = Path(path)
+    cmap = parse_column_map(column_map, default_file=str(path))
+    if cmap.options:
+        raise InputError(f"a '{next(iter(cmap.options))}' section does not apply to netCDF",
+                         file=cmap.file, key=next(iter(cmap.options)))
+    row = _row_dim(cmap)
+    try:
+        with xr.open_dataset(path, decode_times=False) as handle:
+            dataset = handle.load()
+    except (OSError, ValueError) as exc:
+        raise InputError(f"not a readable netCDF file ({exc})", file=path) from None
+    columns: dict[Entry, np.ndarray] = {}
+    for entry in cmap.entries:
+        if entry.column not in dataset.variables:
+            raise InputError(f"variable '{entry.column}' (channel '{entry.channel}') is not in "
+                             "the file", file=path, key=entry.channel,
+                             expected="one of " + ", ".join(map(str, dataset.variables)),
+                             suggestions=closest(entry.column, map(str, dataset.variables)))
+        variable = dataset[entry.column]
+        rows = len(next(iter(columns.values()))) if columns else variable.size
+        if variable.ndim != 1 or variable.size != rows:
+            raise InputError(f"variable '{entry.column}' (channel '{entry.channel}') has shape "
+                             f"{variable.shape}", file=path, key=entry.channel,
+                             expected=f"one dimension of {rows} values, as the others")
+        unit = entry.unit if entry.unit is not None else variable.attrs.get("units")
+        entry = replace(entry, unit=unit)
+        columns[entry] = _convert(entry, variable.values, cmap)
+    cmap = replace(cmap, entries=tuple(columns))
+    return Recording(assemble(cmap, row, columns, str(path)), source=str(path))
+
+
 def load_recording(path: str | Path, column_map: Mapping | str | Path | None = None
                    ) -> Recording:
     """Read a recording, choosing the reader by the file suffix.
@@ -154,8 +189,8 @@ def load_recording(path: str | Path, column_map: Mapping | str | Path | None = N
     Parameters
     ----------
     path
-        ``.nc`` (netCDF in the schema), ``.csv``/``.tsv``/``.txt`` (needs ``column_map``) or
-        ``.mf4``/``.mdf`` (ASAM MDF4; the map is optional).
+        ``.nc`` (netCDF in the schema, or any netCDF through a map), ``.csv``/``.tsv``/``.txt``
+        (needs ``column_map``) or ``.mf4``/``.mdf`` (ASAM MDF4; the map is optional).
     column_map
         Mapping or YAML file naming, per channel, the column and its unit.
     """
@@ -165,12 +200,9 @@ def load_recording(path: str | Path, column_map: Mapping | str | Path | None = N
         raise InputError(f"unknown recording format '{path.suffix}'", file=path,
                          expected="one of " + ", ".join(SUFFIXES))
     if kind == "netcdf":
-        if column_map is not None:
-            raise InputError("a column map applies to CSV and MDF4 files, not netCDF",
-                             file=path, expected="variables named as the schema's channels")
         if not path.is_file():
             raise InputError("file not found", file=path)
-        return load_netcdf(path)
+        return load_netcdf(path) if column_map is None else load_netcdf_mapped(path, column_map)
     if kind == "csv":
         if column_map is None:
             raise InputError("a CSV recording needs a column map", file=path,
