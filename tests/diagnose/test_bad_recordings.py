@@ -11,7 +11,7 @@ import xarray as xr
 
 from diagnose import MAX_NAN_FRACTION, Recording, RecordingWarning, load_recording
 from parrt.inputs import InputError
-from tests.diagnose.conftest import vehicle_dataset
+from tests.diagnose.datasets import vehicle_dataset
 
 MAP = {"time": {"column": "t", "unit": "s"}, "vx": {"column": "v_x", "unit": "km/h"}}
 

@@ -11,7 +11,7 @@ import xarray as xr
 
 from diagnose import Recording, load_recording
 from parrt.inputs import InputError
-from tests.diagnose.conftest import vehicle_dataset
+from tests.diagnose.datasets import vehicle_dataset
 
 
 def test_round_trip_netcdf_keeps_values_and_cf_attributes(tmp_path):
