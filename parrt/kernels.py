@@ -378,7 +378,8 @@ def wear_mass_increment(code, params, friction_power, normal_force, area, width,
         Road length this brush covers per second of contact [m/s] (cell length x patch speed
         over the road / row contact length).
     pass_energy : float
-        Frictional energy the brush has dissipated since it entered the patch [J].
+        Frictional energy the brush has dissipated since it entered the patch [J], this
+        step's included.
     rho : float
         Tread density [kg/m3].
     """
@@ -413,8 +414,9 @@ def wear_mass_increment(code, params, friction_power, normal_force, area, width,
     if code == 3:
         return rho * area * params[0] * powered * dt
     if code == 4:
-        factor = np.tanh(pass_energy / area * 0.5 * np.log((2.0 - params[3]) / params[3])
-                         / params[2])
+        # the pass energy per rubber area against E_w0 over seed 000's nodal area
+        factor = np.tanh(pass_energy / area * params[3] * 0.5
+                         * np.log((2.0 - params[4]) / params[4]) / params[2])
         return rho * area * params[0] * powered * factor * dt
     if code == 5:
         return rho * params[0] * normal_force * speed * dt

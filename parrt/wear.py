@@ -85,15 +85,27 @@ class EnergyRate(Law):
 @WEAR_LAWS.register("energy_rate_evolution")
 class EnergyRateEvolution(Law):
     """Energy-rate wear times the evolution factor f_w, which grows from 0 as a brush
-    accumulates frictional energy in one pass: ``f_w = tanh(E_f 0.5 ln((2-p_w)/p_w) / E_w0)``.
+    accumulates frictional energy in one pass (eqs. 16-17 of seed 000).
+
+    Seed 000 evaluates ``f_w = tanh(E_f 0.5 ln((2-p_w)/p_w) / E_w0)`` per contact node of its FE
+    mesh, ``E_f`` [J] being the frictional energy the node has dissipated since it entered the
+    contact and ``E_w0`` an energy (Table 6: 2.879 N mm). Its nodal contact area is not stated.
+    A brush compares its own pass energy per rubber area with the same energy per area of the
+    seed's node, ``E_w0 / A_node``:
+    ``f_w = tanh(E_f / A * A_node * 0.5 ln((2-p_w)/p_w) / E_w0)``, so the factor does not change
+    when the pitch does. ``A_node`` is the reference nodal area; docs/tyre.md (Wear) derives
+    the range Table 4's short-distance tests allow, 0.23 to 13 mm2, and the 2 mm2 taken.
     """
 
     code = 4
     source = _SEED_000
     parameters = (
         *EnergyRate.parameters,
-        Parameter("E_w0", "J m-2", 1e-3, 1e9, "frictional energy per area at which f_w = 1-p_w",
-                  _SEED_000),
+        Parameter("E_w0", "J", 1e-9, 1e3,
+                  "frictional energy of one contact node at which f_w = 1-p_w", _SEED_000),
+        Parameter("A_node", "m2", 1e-9, 1e-3,
+                  "nodal contact area E_w0 refers to (not stated in seed 000; docs/tyre.md)",
+                  _SEED_000 + " and Table 4 (short-distance tests)"),
         Parameter("p_w", "1", 1e-6, 0.999, "evolution shape parameter", _SEED_000),
     )
 
@@ -105,3 +117,10 @@ class Archard(Law):
     code = 5
     source = "Archard; seeds 001 and 003 (dh/dt = k p v_s)"
     parameters = (Parameter("k", "Pa-1", 0.0, 1e-6, "dimensional Archard coefficient", source),)
+
+
+# seed 000's evolution parameters in SI (Table 6: E_w0 = 2.879 N mm, p_w = 0.03) with the
+# reference nodal area: the geometric middle (1.75 mm2, rounded) of the 0.23-13 mm2 that its
+# short-distance segment tests allow (Table 4; docs/tyre.md, Wear;
+# benchmarks/evolution_factor.py)
+SEED_000_EVOLUTION = {"E_w0": 2.879e-3, "A_node": 2e-6, "p_w": 0.03}

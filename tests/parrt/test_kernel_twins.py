@@ -43,9 +43,10 @@ HUEMER_TABLE5 = {"a": 5.109363, "b": -4.330187, "c": 3.411753, "n": 1.758465, "m
                  "alpha": -2.016165, "beta": 5.882340}
 COULOMB = {"mu_s": 1.0, "mu_d": 0.8}
 # energy-rate wear of seed 000 (Table 6, ../shared/reference/wear_energy_params.csv) in SI:
-# k_w [mm2/N] at a_w = 1.1017 -> 1e-3 * (1e-3)**a_w * k_w; E_w0 2.879 N/mm = 2879 J/m2
+# k_w [mm2/N] at a_w = 1.1017 -> 1e-3 * (1e-3)**a_w * k_w; E_w0 2.879 N mm = 2.879e-3 J of one
+# contact node, whose area A_node the seed does not state (parrt.wear.SEED_000_EVOLUTION)
 ENERGY_RATE = {"k_w": 1e-3 * 1e-3 ** 1.1017 * 7.783e-5, "a_w": 1.1017}
-ENERGY_EVOLUTION = {**ENERGY_RATE, "E_w0": 2879.0, "p_w": 0.03}
+ENERGY_EVOLUTION = {**ENERGY_RATE, "E_w0": 2.879e-3, "A_node": 2e-6, "p_w": 0.03}
 POWER_LAW = FORMER_POWER_LAW_CONSTANTS
 ARCHARD = {"k": 2e-13}
 

@@ -7,8 +7,10 @@ With ``w = P_f / A`` the frictional power density of a brush of rubber area ``A`
   ``V_c`` the road length the brush covers per second of contact);
 * 2 ``power_law_sliding``: the same with the sliding speed as covered length rate;
 * 3 ``energy_rate``: ``rho A k_w w**a_w dt`` (volume rate per area times density and area);
-* 4 ``energy_rate_evolution``: code 3 times ``f_w = tanh(E_f/A * 0.5 ln((2 - p_w)/p_w) / E_w0)``
-  with ``E_f`` the frictional energy of the current pass;
+* 4 ``energy_rate_evolution``: code 3 times
+  ``f_w = tanh(E_f/A * A_node * 0.5 ln((2 - p_w)/p_w) / E_w0)`` with ``E_f`` the frictional
+  energy of the current pass, ``E_w0`` seed 000's energy of one contact node and ``A_node`` the
+  nodal area it refers to;
 * 5 ``archard``: ``rho k F_n s dt`` (depth rate ``k p s`` over the rubber area);
 * 0 ``none``, and every law where the brush does no frictional work: 0.
 """
@@ -33,7 +35,7 @@ def wear_mass_increment(code: int, params: np.ndarray, friction_power, normal_fo
     code : int
         Wear law, 0 to 5 (see the module docstring).
     params : numpy.ndarray
-        Packed law parameters (k_1, k_2 | k_w, a_w[, E_w0, p_w] | k).
+        Packed law parameters (k_1, k_2 | k_w, a_w[, E_w0, A_node, p_w] | k).
     friction_power : array_like
         Frictional power of each brush [W].
     normal_force, area, width : array_like
@@ -69,8 +71,9 @@ def wear_mass_increment(code: int, params: np.ndarray, friction_power, normal_fo
     elif code == ENERGY_RATE:
         mass = rho * area * params[0] * density ** params[1] * dt
     elif code == ENERGY_RATE_EVOLUTION:
-        k_w, a_w, e_w0, p_w = params[0], params[1], params[2], params[3]
-        evolution = np.tanh((pass_energy / area) * (0.5 * np.log((2.0 - p_w) / p_w)) / e_w0)
+        k_w, a_w, e_w0, node_area, p_w = params[0], params[1], params[2], params[3], params[4]
+        evolution = np.tanh((pass_energy / area) / (e_w0 / node_area)
+                            * (0.5 * np.log((2.0 - p_w) / p_w)))
         mass = rho * area * k_w * density ** a_w * evolution * dt
     else:
         mass = rho * params[0] * normal_force * speed * dt
