@@ -46,9 +46,9 @@ def main() -> None:
 
     with xr.open_dataset(args.results) as handle:
         results = handle.load()
-    if "mileage_transverse_profile" not in results:
-        sys.exit(f"{args.results}: no mileage_transverse_profile (not a mileage run)")
-    profiles = results["mileage_transverse_profile"].values
+    if "mileage_rubber_depth_profile" not in results:
+        sys.exit(f"{args.results}: no mileage_rubber_depth_profile (not a mileage run)")
+    profiles = results["mileage_rubber_depth_profile"].values
     if profiles.shape[0] < 2:
         sys.exit(f"{args.results}: a single interval, no worn tyre was driven")
     wheels = [str(w) for w in results["wheel"].values]

@@ -34,7 +34,7 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from scenarios.pipeline import run_scenario  # noqa: E402
-from wearmaps.route import depth_rate_of, map_from_results, route_wear  # noqa: E402
+from wearmaps.route import map_from_results, route_wear, rubber_depth_rate_of  # noqa: E402
 
 MANOEUVRES = ROOT / "scenarios" / "wear_manoeuvres.yaml"
 ROUTE = ROOT / "scenarios" / "calm_route.yaml"
@@ -81,14 +81,14 @@ def compare(wear_map, direct: xr.Dataset, name: str) -> tuple[float, float]:
     distance = float(direct.attrs["distance_m"])
     simulated = direct["wear_mass"].sum(("theta", "y")).sel(wheel=list(wear_map.wheels)).values
     ratio = wear["mass"] / simulated
-    depth = depth_rate_of(simulated / distance, wear_map)
+    depth = rubber_depth_rate_of(simulated / distance, wear_map)
     print(f"{name}: {distance:.0f} m, |ay| <= {np.abs(direct['vehicle_ay'].values).max():.2f} "
           f"m/s^2, {wear['extrapolated_share'] * 100:.1f} % of it outside the map's hull")
     print(f"{'wheel':>5} {'direct [mg]':>12} {'map [mg]':>10} {'map/direct':>11} "
-          f"{'direct [mg/km]':>15} {'depth [mm/1000 km]':>19}")
+          f"{'direct [mg/km]':>15} {'rubber depth [mm/1000 km]':>26}")
     for k, wheel in enumerate(wear_map.wheels):
         print(f"{wheel:>5} {simulated[k] * 1e6:12.1f} {wear['mass'][k] * 1e6:10.1f} "
-              f"{ratio[k]:11.3f} {simulated[k] / distance * 1e9:15.1f} {depth[k]:19.3f}")
+              f"{ratio[k]:11.3f} {simulated[k] / distance * 1e9:15.1f} {depth[k]:26.3f}")
     return float(np.max(np.abs(ratio - 1.0))), float(wear["extrapolated_share"])
 
 

@@ -7,19 +7,19 @@ density w; how a brush's covered area is counted is the reading:
   rubber area and time, so each brush's wear depends on its own state only;
 * ``power_law`` (lab reading): a patch row covers road at the patch's travel speed, shared
   among the row's brushes in contact;
-* ``power_law_sliding`` (eq. 6 of seed 002 as written): each brush covers its width times the
-  distance it slides.
+* ``power_law_sliding_distance`` (eq. 6 of seed 002 with the sliding speed's magnitude for
+  its v_x): each brush covers its width times the distance it slides.
 
 Each is run at a calm operating point (0.5 deg slip angle, 0.3 % drive slip) and at 3 deg, at
 20 m/s and 4.5 kN, on the full tyre at the default step, with the circumferential pitch
 halved twice from 10 mm; prints the wear in g/km and the change with each halving, and ends
 with
 
-    RESULT sliding_halving_ratio=<wear at 2.5 mm / wear at 5 mm, eq. 6 as written, 3 deg>
+    RESULT sliding_halving_ratio=<wear at 2.5 mm / wear at 5 mm, sliding distance, 3 deg>
            reference_halving_ratio=<the same for the reference law>
 
-Eq. 6 as written counts every brush of a row as covering its own strip of road, so its wear
-grows as 1/pitch; a grid-converged law gives a ratio near 1. Run:
+The sliding-distance reading counts every brush of a row as covering its own strip of road, so
+its wear grows as 1/pitch; a grid-converged law gives a ratio near 1. Run:
 
     python benchmarks/wear_law_readings.py
 
@@ -53,7 +53,7 @@ def readings(reference) -> dict[str, tuple[str, dict[str, float]]]:
     """Wear law name and constants of each reading."""
     return {"energy_rate (reference)": (reference.wear.name, dict(reference.wear.values)),
             "power_law (lab reading)": ("power_law", POWER_LAW),
-            "power_law_sliding (eq. 6)": ("power_law_sliding", POWER_LAW)}
+            "power_law_sliding_distance": ("power_law_sliding_distance", POWER_LAW)}
 
 
 def main() -> None:
@@ -74,7 +74,7 @@ def main() -> None:
                               for (pitch, _), value in zip(GRIDS, per_km, strict=True))
             print(f"  {point:34s} g/km  {cells}   halvings {changes}")
             ratios[(label, point)] = per_km[2] / per_km[1]
-    print(f"RESULT sliding_halving_ratio={ratios[('power_law_sliding (eq. 6)', '3 deg')]:.3f} "
+    print(f"RESULT sliding_halving_ratio={ratios[('power_law_sliding_distance', '3 deg')]:.3f} "
           f"reference_halving_ratio={ratios[('energy_rate (reference)', '3 deg')]:.3f}")
 
 

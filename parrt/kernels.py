@@ -366,8 +366,9 @@ def wear_mass_increment(code, params, friction_power, normal_force, area, width,
     Parameters
     ----------
     code : int
-        0 none, 1 power_law (covered area = patch travel), 2 power_law_sliding (eq. 6 of 002
-        read literally), 3 energy_rate, 4 energy_rate_evolution, 5 archard.
+        0 none, 1 power_law (covered area = patch travel), 2 power_law_sliding_distance (eq. 6
+        of 002 with the sliding speed's magnitude for v_x), 3 energy_rate,
+        4 energy_rate_evolution, 5 archard.
     friction_power : float
         Frictional power of the brush [W].
     normal_force, area, width : float

@@ -51,17 +51,19 @@ class PowerLaw(Law):
     parameters = _power_law_parameters()
 
 
-@WEAR_LAWS.register("power_law_sliding")
-class PowerLawSliding(Law):
-    """Local power law with eq. 6 of seed 002 read literally: covered length is sliding speed x dt.
+@WEAR_LAWS.register("power_law_sliding_distance")
+class PowerLawSlidingDistance(Law):
+    """Local power law over a covered area of the brush's width times the distance it slides.
 
-    Every brush of a row counts its own strip of road as covered, so the wear grows as one over
-    the circumferential pitch (``benchmarks/wear_law_readings.py``): its constants belong to a
-    grid.
+    Eq. 6 of seed 002 with the magnitude of the sliding speed where the paper writes its
+    longitudinal component ``v_x``: taken literally, ``v_x`` would give no wear in pure
+    cornering, where the tread slides sideways. Every brush of a row counts its own strip of
+    road as covered, so the wear grows as one over the circumferential pitch
+    (``benchmarks/wear_law_readings.py``): its constants belong to a grid.
     """
 
     code = 2
-    source = _POWER_LAW + " (v_x read as the sliding speed)"
+    source = _POWER_LAW + " (sliding speed magnitude in place of v_x)"
     parameters = _power_law_parameters()
 
 

@@ -258,7 +258,7 @@ def run_mileage(scenario: dict[str, Any], lap: LapRun, rho: float, cell_area: np
     for outcome in (result, baseline):
         if outcome is not None:
             _check_mass(outcome, new_lap, plan, wheels)
-            deepest = float(outcome["transverse_profile"].values[-1].max())
+            deepest = float(outcome["rubber_depth_profile"].values[-1].max())
             if deepest > tread_depth:
                 # a profile deeper than the tread is no wear prediction, with or without feedback
                 raise InputError(

@@ -128,7 +128,13 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
     from scenarios.drive_command import load_drive_scenario
     from scenarios.mileage_run import mileage_plan, run_mileage
     from wearmaps.datasets import results_dataset, with_mileage
-    from wearmaps.maps import depth_rate, left_curve_share, transverse_profile, wear_depth
+    from wearmaps.maps import (
+        band_depth_rate,
+        left_curve_share,
+        rubber_depth,
+        rubber_depth_rate,
+        transverse_profile,
+    )
     from wearmaps.report import summary_row, wheel_order_note, write_report
 
     scenario = load_run_scenario(file)
@@ -165,10 +171,13 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
             scenario, lap, rho, grid.area, pool, progress, pieces=pieces,
             run_y_centres=grid.y_centres)
     vehicle_run, wear_mass = lap.vehicle_run, lap.wear_mass
-    depth = wear_depth(wear_mass, rho, grid.area)
+    depth = rubber_depth(wear_mass, rho, grid.area)
     distance = float(vehicle_run["distance"].values[-1] - vehicle_run["distance"].values[0])
-    rates = depth_rate(wear_mass.sum(axis=(1, 2)), distance, rho,
-                       tyre.values["unloaded_radius"], tyre.values["tread_width"])
+    # the depth a tread-depth gauge on the ribs reads: lost volume over the brushes' rubber
+    rates = rubber_depth_rate(wear_mass.sum(axis=(1, 2)), distance, rho,
+                              grid.n_theta * float(grid.area.sum()))
+    band_rates = band_depth_rate(wear_mass.sum(axis=(1, 2)), distance, rho,
+                                 tyre.values["unloaded_radius"], tyre.values["tread_width"])
     tyre_runs = xr.concat(lap.tyre_runs, dim="wheel")
     ratios = rates / rates.max()
     notes = {
@@ -184,11 +193,14 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
             vehicle_run["ay"].values, vehicle_run["distance"].values)),
     }
     results = results_dataset(wheels, grid.theta, grid.y_centres, wear_mass, depth,
-                              transverse_profile(depth), sections, section_mass, rates, distance,
+                              transverse_profile(depth), sections, section_mass, rates,
+                              band_rates, distance,
                               tyre_runs, vehicle_run, scenario["text"], scenario["hash"],
                               {**notes, "tyre": tyre.name, "coupling": scenario["coupling"],
-                               # what eq. 7 needs, so depth rates can be derived from this file
+                               # what the depth rates need, so they can be derived from
+                               # this file's masses (a wear map's, a route's)
                                "tread_density_kg_m3": float(rho),
+                               "land_ratio": float(tyre.values["land_ratio"]),
                                "unloaded_radius_m": float(tyre.values["unloaded_radius"]),
                                "tread_width_m": float(tyre.values["tread_width"])})
     if mileage is not None:

@@ -223,17 +223,18 @@ def load_map(files: list[Path]):
 
 def route_summary(wear_map, route: dict[str, np.ndarray], laps: int) -> dict[str, Any]:
     """Integrate the map over the route; rows for the table and the pieces of the Dataset."""
-    from wearmaps.route import depth_rate_of, route_wear
+    from wearmaps.route import band_depth_rate_of, route_wear, rubber_depth_rate_of
 
     wear = route_wear(wear_map, route["time"], route["v"], route["ax"], route["ay"])
     per_length = wear["mass"] / wear["distance"] if wear["distance"] > 0 else wear["mass"] * 0
-    depth = depth_rate_of(per_length, wear_map)
+    depth = rubber_depth_rate_of(per_length, wear_map)
     rows = [{"wheel": wheel,
              "mass lost [g]": f"{wear['mass'][k] * laps * 1e3:.3f}",
              "per km [mg/km]": f"{per_length[k] * 1e9:.1f}",
-             "depth rate [mm/1000 km]": f"{depth[k]:.3f}"}
+             "rubber depth rate [mm/1000 km]": f"{depth[k]:.3f}"}
             for k, wheel in enumerate(wear_map.wheels)]
-    return {**wear, "depth_rate": depth, "rows": rows}
+    return {**wear, "rubber_depth_rate": depth,
+            "band_depth_rate": band_depth_rate_of(per_length, wear_map), "rows": rows}
 
 
 @app.command("wear-map")
@@ -278,7 +279,8 @@ def route_command(
     series = read_route(route, workers=workers)
     summary = route_summary(wear_map, series, laps)
     data = route_dataset(wear_map.wheels, series["time"], summary["rate"], summary["outside"],
-                         summary["mass"], summary["distance"], laps, summary["depth_rate"],
+                         summary["mass"], summary["distance"], laps, summary["rubber_depth_rate"],
+                         summary["band_depth_rate"],
                          summary["extrapolated_share"],
                          {"route": str(route), "map_sources": "\n".join(wear_map.sources)})
     target = Path(output) / "route_wear.nc"

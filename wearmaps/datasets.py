@@ -16,25 +16,37 @@ VEHICLE_CHANNELS = ("speed", "ax", "ay", "distance")
 
 
 def results_dataset(wheels: list[str], theta: np.ndarray, y: np.ndarray, wear_mass: np.ndarray,
-                    wear_depth: np.ndarray, transverse: np.ndarray, sections: list[str],
-                    section_mass: np.ndarray, depth_rate: np.ndarray, distance: float,
+                    rubber_depth: np.ndarray, transverse: np.ndarray, sections: list[str],
+                    section_mass: np.ndarray, rubber_depth_rate: np.ndarray,
+                    band_depth_rate: np.ndarray, distance: float,
                     tyre_runs: xr.Dataset, hub: xr.Dataset, scenario_text: str,
                     scenario_hash: str, attrs: dict[str, Any]) -> xr.Dataset:
-    """Wear maps, profiles, per-section masses and depth rates, with the hub histories."""
+    """Wear maps, profiles, per-section masses and depth rates, with the hub histories.
+
+    Two depths: ``rubber_depth`` and its profile and rate are the depth of the rubber on the
+    ribs (what a tread-depth gauge reads); ``band_depth_rate`` is eq. 7 of seed 002, the worn
+    volume spread over the whole tread band, land_ratio times the rubber's.
+    """
     data = xr.Dataset(
         {
             "wear_mass": (("wheel", "theta", "y"), wear_mass,
                           {"units": "kg", "long_name": "tread mass lost by each brush"}),
-            "wear_depth": (("wheel", "theta", "y"), wear_depth,
-                           {"units": "m", "long_name": "worn depth of each brush"}),
-            "transverse_profile": (("wheel", "y"), transverse,
-                                   {"units": "m",
-                                    "long_name": "worn depth across the tread, mean around"}),
+            "rubber_depth": (("wheel", "theta", "y"), rubber_depth,
+                             {"units": "m", "long_name": "worn depth of the rubber of each "
+                              "brush"}),
+            "rubber_depth_profile": (("wheel", "y"), transverse,
+                                     {"units": "m", "long_name": "worn depth of the rubber "
+                                      "across the tread, mean around"}),
             "mass_loss": (("wheel", "section"), section_mass,
                           {"units": "kg", "long_name": "tread mass lost in each track section"}),
-            "depth_rate": (("wheel",), depth_rate,
-                           {"units": "mm (1000 km)-1",
-                            "long_name": "total wear depth rate, eq. 7 of seed 002"}),
+            "rubber_depth_rate": (("wheel",), rubber_depth_rate,
+                                  {"units": "mm (1000 km)-1",
+                                   "long_name": "mean worn depth of the rubber per distance "
+                                   "(tread-depth gauge on the ribs)"}),
+            "band_depth_rate": (("wheel",), band_depth_rate,
+                                {"units": "mm (1000 km)-1",
+                                 "long_name": "mean worn depth over the tread band, grooves "
+                                 "included, per distance (eq. 7 of seed 002)"}),
         },
         coords={
             "wheel": ("wheel", list(wheels)),
@@ -78,7 +90,7 @@ def results_dataset(wheels: list[str], theta: np.ndarray, y: np.ndarray, wear_ma
 
 MILEAGE_VARIABLES = {
     "wear_mass": "mileage_wear_mass",
-    "transverse_profile": "mileage_transverse_profile",
+    "rubber_depth_profile": "mileage_rubber_depth_profile",
     "mass": "mileage_mass",
 }
 
@@ -104,7 +116,7 @@ def with_mileage(results: xr.Dataset, mileage: xr.Dataset, baseline: xr.Dataset 
     -------
     xarray.Dataset
         ``results`` with ``mileage_wear_mass`` (wheel, theta, y) [kg] after the whole
-        distance, ``mileage_transverse_profile`` (mileage_distance, wheel, y) [m] and
+        distance, ``mileage_rubber_depth_profile`` (mileage_distance, wheel, y) [m] and
         ``mileage_mass`` (mileage_distance, wheel) [kg] after each update interval,
         ``mileage_extrapolation_factor`` (mileage_distance) [1], the same three with
         ``_no_feedback`` appended for the baseline, ``mileage_rms_fy_difference``
@@ -167,6 +179,7 @@ def wear_map_dataset(wear_map, attrs: dict[str, Any] | None = None) -> xr.Datase
                "axis_system": "ISO 8855 (x forward, y left, z up)",
                "tread_density_kg_m3": wear_map.tread_density,
                "unloaded_radius_m": wear_map.radius, "tread_width_m": wear_map.tread_width,
+               "land_ratio": wear_map.land_ratio,
                **{f"scale_{axis}": float(s) for axis, s in zip(("ax", "ay", "v"),
                                                               wear_map.scales, strict=True)},
                "sources": "\n".join(wear_map.sources),
@@ -177,7 +190,8 @@ def wear_map_dataset(wear_map, attrs: dict[str, Any] | None = None) -> xr.Datase
 
 def route_dataset(wheels: tuple[str, ...], time: np.ndarray, rate: np.ndarray,
                   outside: np.ndarray, mass: np.ndarray, distance: float, laps: int,
-                  depth_rate: np.ndarray, extrapolated_share: float,
+                  rubber_depth_rate: np.ndarray, band_depth_rate: np.ndarray,
+                  extrapolated_share: float,
                   attrs: dict[str, Any]) -> xr.Dataset:
     """Wear of a long route from a wear-rate map (``route_wear.nc``)."""
     per_length = mass / distance if distance > 0 else np.zeros_like(mass)
@@ -188,9 +202,14 @@ def route_dataset(wheels: tuple[str, ...], time: np.ndarray, rate: np.ndarray,
             "mass_per_distance": ("wheel", per_length,
                                   {"units": "kg m-1",
                                    "long_name": "tread mass lost per unit distance"}),
-            "depth_rate": ("wheel", depth_rate,
-                           {"units": "mm (1000 km)-1",
-                            "long_name": "total wear depth rate, eq. 7 of seed 002"}),
+            "rubber_depth_rate": ("wheel", rubber_depth_rate,
+                                  {"units": "mm (1000 km)-1",
+                                   "long_name": "mean worn depth of the rubber per distance "
+                                   "(tread-depth gauge on the ribs)"}),
+            "band_depth_rate": ("wheel", band_depth_rate,
+                                {"units": "mm (1000 km)-1",
+                                 "long_name": "mean worn depth over the tread band, grooves "
+                                 "included, per distance (eq. 7 of seed 002)"}),
             "wear_per_length": (("wheel", "time"), rate.T,
                                 {"units": "kg m-1",
                                  "long_name": "map's wear per unit distance along one lap"}),

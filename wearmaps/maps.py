@@ -5,8 +5,12 @@ from __future__ import annotations
 import numpy as np
 
 
-def wear_depth(wear_mass: np.ndarray, rho: float, cell_area: np.ndarray) -> np.ndarray:
-    """Worn depth of each brush [m]: lost mass over density and rubber area.
+def rubber_depth(wear_mass: np.ndarray, rho: float, cell_area: np.ndarray) -> np.ndarray:
+    """Worn depth of the rubber of each brush [m]: lost mass over density and rubber area.
+
+    What a tread-depth gauge on the ribs reads: the rubber of the blocks, not the grooves, is
+    what wears, so the depth is 1/land_ratio times the mean over the tread band
+    (:func:`band_depth_rate`).
 
     Parameters
     ----------
@@ -21,13 +25,18 @@ def wear_depth(wear_mass: np.ndarray, rho: float, cell_area: np.ndarray) -> np.n
 
 
 def transverse_profile(depth: np.ndarray) -> np.ndarray:
-    """Worn depth across the tread, averaged around the circumference [m], ``(..., y)``."""
+    """Worn rubber depth across the tread, averaged around the circumference [m], ``(..., y)``.
+    """
     return np.asarray(depth).mean(axis=-2)
 
 
-def depth_rate(mass: np.ndarray, distance: float, rho: float, radius: float,
-               width: float) -> np.ndarray:
-    """Total wear depth rate ``(M/L) / (rho 2 pi R d)`` (eq. 7 of seed 002) [mm per 1000 km].
+def band_depth_rate(mass: np.ndarray, distance: float, rho: float, radius: float,
+                    width: float) -> np.ndarray:
+    """Mean worn depth over the tread band per distance, ``(M/L) / (rho 2 pi R d)`` (eq. 7 of
+    seed 002) [mm per 1000 km].
+
+    The worn volume spread over the whole band, grooves included: land_ratio times the depth
+    of the rubber (:func:`rubber_depth_rate`), which is what a tread-depth gauge reads.
 
     Parameters
     ----------
@@ -44,6 +53,25 @@ def depth_rate(mass: np.ndarray, distance: float, rho: float, radius: float,
     """
     metres_per_metre = np.asarray(mass) / distance / (rho * 2.0 * np.pi * radius * width)
     return metres_per_metre * 1e3 * 1e6
+
+
+def rubber_depth_rate(mass: np.ndarray, distance: float, rho: float,
+                      rubber_area: float) -> np.ndarray:
+    """Mean worn depth of the rubber per distance [mm per 1000 km]: the depth a tread-depth
+    gauge on the ribs reads, ``(M/L) / (rho A_rubber)``.
+
+    Parameters
+    ----------
+    mass
+        Lost mass [kg].
+    distance
+        Distance travelled while losing it [m].
+    rho
+        Tread density [kg/m3].
+    rubber_area
+        Rubber area of the whole tread [m2]: the sum of the brushes' rubber areas.
+    """
+    return np.asarray(mass) / distance / (rho * rubber_area) * 1e3 * 1e6
 
 
 def mass_by_section(wear_rate: np.ndarray, chunk: float, section_of_chunk: np.ndarray,

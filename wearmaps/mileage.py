@@ -108,7 +108,7 @@ def long_mileage(simulate_lap: LapWear, plan: MileagePlan, feedback: str, rho: f
     Returns
     -------
     xarray.Dataset
-        ``wear_mass`` (wheel, theta, y) after the whole distance [kg]; ``transverse_profile``
+        ``wear_mass`` (wheel, theta, y) after the whole distance [kg]; ``rubber_depth_profile``
         (distance, wheel, y) [m] and ``mass`` (distance, wheel) [kg] after each interval;
         ``extrapolation_factor`` (distance) [-], the laps each simulated lap stood for.
     """
@@ -121,7 +121,7 @@ def long_mileage(simulate_lap: LapWear, plan: MileagePlan, feedback: str, rho: f
     travelled = 0.0
     for k, span in enumerate(spans):
         if entry.updates_tyre and k > 0:
-            worn = {wheel: maps.transverse_profile(maps.wear_depth(accumulated[wheel], rho,
+            worn = {wheel: maps.transverse_profile(maps.rubber_depth(accumulated[wheel], rho,
                                                                    cell_area))
                     for wheel in wheels}
             lap = {wheel: np.asarray(mass, dtype=float)
@@ -132,7 +132,7 @@ def long_mileage(simulate_lap: LapWear, plan: MileagePlan, feedback: str, rho: f
         travelled += span
         ends.append(travelled)
         factors.append(factor)
-        profiles.append([maps.transverse_profile(maps.wear_depth(accumulated[w], rho, cell_area))
+        profiles.append([maps.transverse_profile(maps.rubber_depth(accumulated[w], rho, cell_area))
                          for w in wheels])
         masses.append([accumulated[w].sum() for w in wheels])
         if progress is not None:
@@ -143,8 +143,9 @@ def long_mileage(simulate_lap: LapWear, plan: MileagePlan, feedback: str, rho: f
             "wear_mass": (("wheel", "theta_index", "y_index"),
                           np.stack([accumulated[w] for w in wheels]),
                           {"units": "kg", "long_name": "lost tread mass per brush"}),
-            "transverse_profile": (("distance", "wheel", "y_index"), np.array(profiles),
-                                   {"units": "m", "long_name": "worn depth across the tread"}),
+            "rubber_depth_profile": (("distance", "wheel", "y_index"), np.array(profiles),
+                                     {"units": "m",
+                                      "long_name": "worn depth of the rubber across the tread"}),
             "mass": (("distance", "wheel"), np.array(masses),
                      {"units": "kg", "long_name": "lost tread mass"}),
             "extrapolation_factor": ("distance", np.array(factors),

@@ -35,10 +35,10 @@ def transverse_profiles(results: xr.Dataset) -> str:
     fig, ax = plt.subplots(figsize=(7, 4))
     y = results["y"].values * 1e3
     for wheel in results["wheel"].values:
-        ax.plot(y, results["transverse_profile"].sel(wheel=wheel).values * 1e9, marker=".",
+        ax.plot(y, results["rubber_depth_profile"].sel(wheel=wheel).values * 1e9, marker=".",
                 label=str(wheel))
     ax.set_xlabel("lateral position y [mm] (ISO: + left)")
-    ax.set_ylabel("worn depth, mean around [nm]")
+    ax.set_ylabel("worn rubber depth, mean around [nm]")
     ax.set_title("transverse worn profiles")
     ax.grid(True, alpha=0.3)
     ax.legend()
@@ -51,7 +51,7 @@ def wear_maps(results: xr.Dataset) -> str:
     plt = _pyplot()
     wheels = list(results["wheel"].values)
     fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True, sharey=True)
-    depth = results["wear_depth"].values * 1e9
+    depth = results["rubber_depth"].values * 1e9
     top = float(depth.max()) or 1.0
     for ax, wheel in zip(axes.ravel(), wheels, strict=False):
         image = ax.pcolormesh(results["y"].values * 1e3, np.degrees(results["theta"].values),
@@ -60,7 +60,7 @@ def wear_maps(results: xr.Dataset) -> str:
         ax.set_title(str(wheel))
         ax.set_xlabel("y [mm]")
         ax.set_ylabel("theta [deg]")
-    fig.colorbar(image, ax=axes, label="worn depth [nm]")
+    fig.colorbar(image, ax=axes, label="worn rubber depth [nm]")
     return _png(fig)
 
 
@@ -90,12 +90,12 @@ def mileage_profiles(results: xr.Dataset) -> str:
     downwards as above (PNG, base64); thin lines: earlier intervals."""
     plt = _pyplot()
     wheels = list(results["wheel"].values)
-    compared = "mileage_transverse_profile_no_feedback" in results
+    compared = "mileage_rubber_depth_profile_no_feedback" in results
     fig, axes = plt.subplots(2 if compared else 1, len(wheels),
                              figsize=(4.5 * len(wheels), 6.5 if compared else 4),
                              sharex=True, sharey="row", squeeze=False)
     y = results["y"].values * 1e3
-    profiles = results["mileage_transverse_profile"].values * 1e3
+    profiles = results["mileage_rubber_depth_profile"].values * 1e3
     km = results["mileage_distance"].values[-1] / 1e3
     feedback = results.attrs["mileage_profile_feedback"]
     for k, (ax, wheel) in enumerate(zip(axes[0], wheels, strict=True)):
@@ -104,7 +104,7 @@ def mileage_profiles(results: xr.Dataset) -> str:
         ax.plot(y, profiles[-1, k], color="tab:blue", marker=".",
                 label=f"{feedback} feedback")
         if compared:
-            base = results["mileage_transverse_profile_no_feedback"].values[-1, k] * 1e3
+            base = results["mileage_rubber_depth_profile_no_feedback"].values[-1, k] * 1e3
             ax.plot(y, base, color="tab:red", linestyle="--", marker=".", label="no feedback")
             below = axes[1, k]
             below.axhline(0.0, color="0.5", linewidth=0.8)
@@ -116,7 +116,7 @@ def mileage_profiles(results: xr.Dataset) -> str:
         ax.set_title(f"{wheel} after {km:g} km")
         ax.grid(True, alpha=0.3)
     axes[0, 0].invert_yaxis()  # depth downwards, as the tread is worn (the row shares y)
-    axes[0, 0].set_ylabel("worn depth, mean around [mm]")
+    axes[0, 0].set_ylabel("worn rubber depth, mean around [mm]")
     axes[0, 0].legend()
     if compared:
         axes[1, 0].invert_yaxis()
@@ -131,7 +131,7 @@ def mileage_rows(results: xr.Dataset) -> list[dict[str, str]]:
     rows = []
     compared = "mileage_mass_no_feedback" in results
     for k, wheel in enumerate(results["wheel"].values):
-        profile = results["mileage_transverse_profile"].values[-1, k]
+        profile = results["mileage_rubber_depth_profile"].values[-1, k]
         row = {"wheel": str(wheel),
                "mass lost [g]": f"{results['mileage_mass'].values[-1, k] * 1e3:.0f}",
                "deepest row [mm]": f"{profile.max() * 1e3:.2f}",
@@ -141,7 +141,7 @@ def mileage_rows(results: xr.Dataset) -> list[dict[str, str]]:
             row["RMS Fy difference to the car, first / last lap [N]"] = \
                 f"{drift[0]:.0f} / {drift[-1]:.0f}"
         if compared:
-            base = results["mileage_transverse_profile_no_feedback"].values[-1, k]
+            base = results["mileage_rubber_depth_profile_no_feedback"].values[-1, k]
             row.update({
                 "no feedback: mass [g]":
                     f"{results['mileage_mass_no_feedback'].values[-1, k] * 1e3:.0f}",
@@ -167,7 +167,7 @@ def wheel_order_note(wheels: list[str], rates: np.ndarray, left_share: float) ->
     wheels
         Wheel labels (some of LF, RF, LR, RR).
     rates
-        Their depth rates [mm/1000 km].
+        Their rubber depth rates [mm/1000 km].
     left_share
         :func:`wearmaps.maps.left_curve_share` of the run [-].
     """
@@ -206,9 +206,9 @@ def summary_row(wheel: str, wear_mass: np.ndarray, distance: float, rate: float,
     distance
         Lap distance [m].
     rate
-        Depth rate [mm/1000 km].
+        Rubber depth rate [mm/1000 km]: what a tread-depth gauge on the ribs reads.
     ratio
-        Depth rate over the most worn wheel's [-].
+        Rate over the most worn wheel's [-].
     fy_difference
         Brush tyre's Fy minus the car's over the chunks [N]; None in coupled mode, where the
         car drove on the brush tyre's own forces.
@@ -217,7 +217,7 @@ def summary_row(wheel: str, wear_mass: np.ndarray, distance: float, rate: float,
         "wheel": wheel,
         "mass lost [mg]": f"{wear_mass.sum() * 1e6:.1f}",
         "per km [mg/km]": f"{wear_mass.sum() * 1e6 / distance * 1e3:.0f}",
-        "depth rate [mm/1000 km]": f"{rate:.3f}",
+        "rubber depth rate [mm/1000 km]": f"{rate:.3f}",
         "relative to most worn": f"{ratio:.2f}",
         "RMS Fy difference to vehicle [N]":
             "-" if fy_difference is None else f"{np.sqrt(np.mean(fy_difference ** 2)):.0f}",
@@ -235,7 +235,7 @@ def write_report(results: xr.Dataset, path: str | Path, title: str, summary_rows
     }
     figures = "".join(f"<h2>{html.escape(name)}</h2><img src='data:image/png;base64,{data}'/>"
                       for name, data in images.items())
-    if "mileage_transverse_profile" in results:
+    if "mileage_rubber_depth_profile" in results:
         km = results["mileage_distance"].values[-1] / 1e3
         figures = (f"<h2>Long mileage: {km:g} km</h2>{_table(mileage_rows(results))}"
                    f"<img src='data:image/png;base64,{mileage_profiles(results)}'/>") + figures

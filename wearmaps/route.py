@@ -56,8 +56,8 @@ class WearRateMap:
         Wheel labels of the columns of ``rates``.
     scales : tuple of float
         Lengths [m s-2, m s-2, m s-1] that make the three axes comparable.
-    tread_density, radius, tread_width : float
-        Of the tyre the map was built for [kg m-3], [m], [m] (eq. 7 of seed 002).
+    tread_density, radius, tread_width, land_ratio : float
+        Of the tyre the map was built for [kg m-3], [m], [m], [-] (the depth rates).
     sources : tuple of str
         What the map was built from (file names, scenario hashes).
     """
@@ -70,6 +70,7 @@ class WearRateMap:
     tread_density: float = float("nan")
     radius: float = float("nan")
     tread_width: float = float("nan")
+    land_ratio: float = float("nan")
     sources: tuple[str, ...] = field(default_factory=tuple)
 
     def __post_init__(self) -> None:
@@ -448,12 +449,23 @@ def route_wear(wear_map: WearRateMap, time: np.ndarray, speed: np.ndarray, ax: n
             "extrapolated_share": share}
 
 
-def depth_rate_of(mass_per_length: np.ndarray, wear_map: WearRateMap) -> np.ndarray:
-    """Total wear depth rate ``(M/L) / (rho 2 pi R d)`` [mm per 1000 km] (eq. 7 of seed 002)."""
-    from wearmaps.maps import depth_rate
+def band_depth_rate_of(mass_per_length: np.ndarray, wear_map: WearRateMap) -> np.ndarray:
+    """Mean worn depth over the tread band, ``(M/L) / (rho 2 pi R d)`` [mm per 1000 km] (eq. 7
+    of seed 002)."""
+    from wearmaps.maps import band_depth_rate
 
-    return depth_rate(np.asarray(mass_per_length), 1.0, wear_map.tread_density, wear_map.radius,
-                      wear_map.tread_width)
+    return band_depth_rate(np.asarray(mass_per_length), 1.0, wear_map.tread_density,
+                           wear_map.radius, wear_map.tread_width)
+
+
+def rubber_depth_rate_of(mass_per_length: np.ndarray, wear_map: WearRateMap) -> np.ndarray:
+    """Mean worn depth of the rubber, ``(M/L) / (rho 2 pi R d land_ratio)`` [mm per 1000 km]:
+    what a tread-depth gauge on the ribs reads."""
+    from wearmaps.maps import rubber_depth_rate
+
+    rubber_area = 2.0 * np.pi * wear_map.radius * wear_map.tread_width * wear_map.land_ratio
+    return rubber_depth_rate(np.asarray(mass_per_length), 1.0, wear_map.tread_density,
+                             rubber_area)
 
 
 def map_from_results(results: list, names: list[str] | None = None, *,
@@ -496,7 +508,8 @@ def map_from_results(results: list, names: list[str] | None = None, *,
             raise ValueError(f"{name}: wheels {these} differ from {wheels}")
         try:
             this_geometry = tuple(float(data.attrs[key]) for key in
-                                  ("tread_density_kg_m3", "unloaded_radius_m", "tread_width_m"))
+                                  ("tread_density_kg_m3", "unloaded_radius_m", "tread_width_m",
+                                   "land_ratio"))
         except KeyError as missing:
             raise KeyError(f"{name}: no attribute {missing} (written by parrt run)") from None
         if geometry is None:
@@ -528,4 +541,5 @@ def map_from_dataset(data) -> WearRateMap:
                        data["bin_distance"].values, tuple(str(w) for w in data["wheel"].values),
                        scales, float(data.attrs["tread_density_kg_m3"]),
                        float(data.attrs["unloaded_radius_m"]), float(data.attrs["tread_width_m"]),
+                       float(data.attrs["land_ratio"]),
                        tuple(str(s) for s in np.atleast_1d(data.attrs.get("sources", ""))))

@@ -93,9 +93,9 @@ def without_timestamps(data: xr.Dataset) -> xr.Dataset:
         {k: v for k, v in data.attrs.items() if not any(w in k.lower() for w in volatile)})
 
 
-BRUSH_TYRE_OUTPUTS = ("wear_mass", "wear_depth", "transverse_profile", "mass_loss",
-                      "depth_rate", "tyre_Fx", "tyre_Fy", "tyre_Mz", "tyre_friction_power",
-                      "tyre_wear_rate")
+BRUSH_TYRE_OUTPUTS = ("wear_mass", "rubber_depth", "rubber_depth_profile", "mass_loss",
+                      "rubber_depth_rate", "band_depth_rate", "tyre_Fx", "tyre_Fy", "tyre_Mz",
+                      "tyre_friction_power", "tyre_wear_rate")
 
 
 def test_two_runs_of_a_scenario_give_identical_files(cached_runs):

@@ -55,7 +55,8 @@ def test_a_csv_route_gives_the_map_integral_per_wheel(maps, tmp_path, capsys):
                  "--laps", "3"]) == 0
     result = xr.open_dataset(out / "route_wear.nc")
     np.testing.assert_allclose(result["mass"].values, 3 * expected_mass(files), rtol=1e-6)
-    assert result["depth_rate"].attrs["units"] == "mm (1000 km)-1"
+    assert result["rubber_depth_rate"].attrs["units"] == "mm (1000 km)-1"
+    assert result["band_depth_rate"].attrs["units"] == "mm (1000 km)-1"
     assert result.attrs["laps"] == 3
     printed = capsys.readouterr().out
     assert "LF" in printed and "route_wear.nc" in printed

@@ -181,11 +181,11 @@ def test_mileage_variables_are_written_with_units(mileage_run):
     results, report = mileage_run
     for tag in ("", "_no_feedback"):
         assert results[f"mileage_wear_mass{tag}"].dims == ("wheel", "theta", "y")
-        assert results[f"mileage_transverse_profile{tag}"].dims == ("mileage_distance",
+        assert results[f"mileage_rubber_depth_profile{tag}"].dims == ("mileage_distance",
                                                                     "wheel", "y")
         assert results[f"mileage_mass{tag}"].dims == ("mileage_distance", "wheel")
         assert results[f"mileage_mass{tag}"].attrs["units"] == "kg"
-        assert results[f"mileage_transverse_profile{tag}"].attrs["units"] == "m"
+        assert results[f"mileage_rubber_depth_profile{tag}"].attrs["units"] == "m"
     assert results["mileage_distance"].attrs["units"] == "m"
     # how far each interval's (worn) tyre drifts from the force the car needed
     drift = results["mileage_rms_fy_difference"]
@@ -215,8 +215,8 @@ def test_mileage_conserves_mass(mileage_run):
         np.testing.assert_allclose(results[f"mileage_mass{tag}"].values[0],
                                    laps[0] * lap_mass, rtol=1e-9)
         # the profile is the per-brush depth averaged around: rho A n_theta per row back
-        rho_area = (results["wear_mass"] / results["wear_depth"]).mean(("wheel", "theta"))
-        from_profile = (results[f"mileage_transverse_profile{tag}"].values[-1]
+        rho_area = (results["wear_mass"] / results["rubber_depth"]).mean(("wheel", "theta"))
+        from_profile = (results[f"mileage_rubber_depth_profile{tag}"].values[-1]
                         * rho_area.values).sum(axis=-1) * results.sizes["theta"]
         np.testing.assert_allclose(from_profile, per_brush, rtol=1e-9)
     np.testing.assert_allclose(results["mileage_mass_no_feedback"].values,

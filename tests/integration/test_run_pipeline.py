@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from parrt.inputs import load_yaml
 from scenarios.cli import main
-from tests.integration.short_run import write_run
+from tests.integration.short_run import REFERENCE_TYRE, write_run
 
 
 @pytest.fixture(scope="module")
@@ -26,19 +27,36 @@ def test_writes_results_and_a_self_contained_report(run_dir):
     assert "src='http" not in page
 
 
-def test_mass_is_conserved_through_every_aggregation(run_dir):
+def test_mass_is_conserved_through_the_sections(run_dir):
     results = xr.open_dataset(run_dir / "results.nc")
     per_brush = results["wear_mass"].sum(("theta", "y")).values
     per_section = results["mass_loss"].sum("section").values
     np.testing.assert_allclose(per_section, per_brush, rtol=1e-9)
-    # depth and mass agree through density and cell area: their ratio is rho A of the row
-    worn = results["wear_depth"].values > 0.0
-    ratio = np.where(worn, results["wear_mass"].values / np.where(worn, results["wear_depth"]
-                                                                  .values, 1.0), np.nan)
-    row_mean = np.nanmean(ratio, axis=(0, 1))
-    assert np.nanmax(np.abs(ratio / row_mean - 1.0)) < 1e-12
-    assert results["depth_rate"].attrs["units"] == "mm (1000 km)-1"
     assert np.all(per_brush > 0.0)
+
+
+def test_rubber_depth_is_the_band_depth_over_the_land_ratio(run_dir):
+    """Two depths: eq. 7 of seed 002 spreads the worn volume over the tread band (nominal
+    area 2 pi R d), the rubber depth over the brushes' rubber (what a tread-depth gauge on the
+    ribs reads). Eq. 7 by hand from the tyre file; their ratio is the file's land ratio."""
+    results = xr.open_dataset(run_dir / "results.nc")
+    tyre = load_yaml(REFERENCE_TYRE)
+    rho = tyre["compound"]["rho"]
+    radius, width = tyre["geometry"]["unloaded_radius"], tyre["geometry"]["tread_width"]
+    land_ratio = tyre["geometry"]["land_ratio"]
+    mass = results["wear_mass"].sum(("theta", "y")).values
+    distance = results.attrs["distance_m"]
+    band_by_hand = mass / distance / (rho * 2.0 * np.pi * radius * width) * 1e9  # mm/1000 km
+    np.testing.assert_allclose(results["band_depth_rate"].values, band_by_hand, rtol=1e-12)
+    np.testing.assert_allclose(results["rubber_depth_rate"].values * land_ratio,
+                               results["band_depth_rate"].values, rtol=1e-9)
+    for name in ("rubber_depth_rate", "band_depth_rate"):
+        assert results[name].attrs["units"] == "mm (1000 km)-1"
+    # the report and the terminal summary give the gauge's depth
+    page = (run_dir / "report.html").read_text()
+    assert "rubber depth rate [mm/1000 km]" in page
+    for rate in results["rubber_depth_rate"].values:
+        assert f"{rate:.3f}" in page
 
 
 def test_right_hand_curve_wears_the_outer_left_front_most(run_dir):

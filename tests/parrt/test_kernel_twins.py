@@ -57,8 +57,8 @@ ROWS = 4
 SPEED = 10.0  # m/s
 
 FRICTION_NAMES = ("none", "savkoor", "huemer", "coulomb")
-WEAR_NAMES = ("none", "power_law", "power_law_sliding", "energy_rate", "energy_rate_evolution",
-              "archard")
+WEAR_NAMES = ("none", "power_law", "power_law_sliding_distance", "energy_rate",
+              "energy_rate_evolution", "archard")
 
 
 # --------------------------------------------------------------------------------------------
@@ -89,7 +89,7 @@ def friction_choice(tyre, name: str) -> dict[str, float]:
 
 def wear_choice(tyre, name: str) -> dict[str, float]:
     """Parameter values of a wear law for the tests."""
-    return {"none": {}, "power_law": POWER_LAW, "power_law_sliding": POWER_LAW,
+    return {"none": {}, "power_law": POWER_LAW, "power_law_sliding_distance": POWER_LAW,
             "energy_rate": ENERGY_RATE, "energy_rate_evolution": ENERGY_EVOLUTION,
             "archard": ARCHARD}[name]
 
@@ -665,7 +665,7 @@ def stick_slip_counts(kinematics: np.ndarray, flags: np.ndarray, theta_index: np
 LAYER_CASES = [(friction, wear, coupling)
                for friction, wear in (("savkoor", "power_law"), ("savkoor", "archard"),
                                       ("huemer", "energy_rate_evolution"),
-                                      ("coulomb", "power_law_sliding"),
+                                      ("coulomb", "power_law_sliding_distance"),
                                       ("coulomb", "energy_rate"), ("none", "none"))
                for coupling in (0.0, 0.05)]
 

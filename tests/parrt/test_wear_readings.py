@@ -1,5 +1,6 @@
 """How a brush's covered area is counted decides whether the wear converges with the grid
-(docs/tyre.md, Wear): per unit of rubber area it does, eq. 6 of seed 002 as written does not."""
+(docs/tyre.md, Wear): per unit of rubber area it does, each brush's width times its sliding
+distance (eq. 6 of seed 002 with the sliding speed's magnitude for v_x) does not."""
 
 import math
 
@@ -35,7 +36,7 @@ def test_the_lab_reading_converges_with_the_pitch(reference_tyre):
     assert fine / coarse == pytest.approx(1.0, abs=0.03)
 
 
-def test_eq6_as_written_counts_every_brush_of_a_row_as_covering_its_own_road(reference_tyre):
+def test_sliding_distance_counts_every_brush_of_a_row_as_covering_its_own_road(reference_tyre):
     # each brush adds its width x sliding distance, and halving the pitch doubles the brushes
-    coarse, fine = wear_per_pitch(reference_tyre, "power_law_sliding", POWER_LAW)
+    coarse, fine = wear_per_pitch(reference_tyre, "power_law_sliding_distance", POWER_LAW)
     assert fine / coarse == pytest.approx(2.0, rel=0.15)

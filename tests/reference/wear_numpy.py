@@ -5,7 +5,8 @@ With ``w = P_f / A`` the frictional power density of a brush of rubber area ``A`
 
 * 1 ``power_law``: ``k_1 w**k_2 b V_c dt`` (mass per covered area times the road area covered,
   ``V_c`` the road length the brush covers per second of contact);
-* 2 ``power_law_sliding``: the same with the sliding speed as covered length rate;
+* 2 ``power_law_sliding_distance``: the same with the sliding speed's magnitude as covered
+  length rate;
 * 3 ``energy_rate``: ``rho A k_w w**a_w dt`` (volume rate per area times density and area);
 * 4 ``energy_rate_evolution``: code 3 times
   ``f_w = tanh(E_f/A * A_node * 0.5 ln((2 - p_w)/p_w) / E_w0)`` with ``E_f`` the frictional

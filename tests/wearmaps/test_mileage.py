@@ -39,7 +39,7 @@ def test_mass_is_conserved_and_profiles_follow_it():
     result = long_mileage(lap_model(), plan, "footprint", RHO, CELL_AREA)
     total = result["wear_mass"].sum(dim=("theta_index", "y_index")).values
     np.testing.assert_allclose(result["mass"].values[-1], total, rtol=1e-12)
-    from_profile = (result["transverse_profile"].values[-1] * RHO * CELL_AREA).sum(axis=-1) \
+    from_profile = (result["rubber_depth_profile"].values[-1] * RHO * CELL_AREA).sum(axis=-1) \
         * N_THETA
     np.testing.assert_allclose(from_profile, total, rtol=1e-12)
     np.testing.assert_allclose(result["distance"].values[-1], plan.distance)
@@ -65,7 +65,7 @@ def test_halving_the_interval_converges():
     results = [long_mileage(model, MileagePlan(3000.0, 4.0e6, interval), "footprint", RHO,
                             CELL_AREA) for interval in (1.0e6, 5.0e5, 2.5e5)]
     mass = [r["mass"].values[-1] for r in results]
-    profile = [r["transverse_profile"].values[-1] for r in results]
+    profile = [r["rubber_depth_profile"].values[-1] for r in results]
     change = [np.abs(mass[k + 1] / mass[k] - 1.0).max() for k in range(2)]
     shape = [np.abs(profile[k + 1] - profile[k]).max() / profile[k].max() for k in range(2)]
     assert change[0] < 0.05 and shape[0] < 0.05
@@ -79,8 +79,8 @@ def test_feedback_evens_out_the_profile():
     with_feedback = long_mileage(lap_model(), plan, "footprint", RHO, CELL_AREA)
     without = long_mileage(lap_model(), plan, "none", RHO, CELL_AREA)
     for wheel in ("LF", "RF"):
-        fed = with_feedback["transverse_profile"].sel(wheel=wheel).values[-1]
-        new = without["transverse_profile"].sel(wheel=wheel).values[-1]
+        fed = with_feedback["rubber_depth_profile"].sel(wheel=wheel).values[-1]
+        new = without["rubber_depth_profile"].sel(wheel=wheel).values[-1]
         assert fed.max() - fed.min() < 0.8 * (new.max() - new.min())
 
 
@@ -111,7 +111,7 @@ def test_results_take_the_mileage_in_their_own_coordinates():
     assert data["mileage_distance"].attrs["units"] == "m"
     np.testing.assert_array_equal(data["mileage_wear_mass"].values, fed["wear_mass"].values)
     np.testing.assert_array_equal(data["mileage_mass_no_feedback"].values, base["mass"].values)
-    for name in ("mileage_transverse_profile", "mileage_transverse_profile_no_feedback"):
+    for name in ("mileage_rubber_depth_profile", "mileage_rubber_depth_profile_no_feedback"):
         assert data[name].dims == ("mileage_distance", "wheel", "y")
         assert data[name].attrs["units"] == "m"
     assert "without profile feedback" in data["mileage_mass_no_feedback"].attrs["long_name"]

@@ -149,7 +149,7 @@ def synthetic_results(time, speed, ax, ay, law, chunk=0.004):
          "vehicle_ay": ("time", ay)},
         coords={"wheel": list(WHEELS), "time": time, "tyre_time": centres},
         attrs={"tread_density_kg_m3": 1150.0, "unloaded_radius_m": 0.317,
-               "tread_width_m": 0.145, "scenario_hash": "abc"})
+               "tread_width_m": 0.145, "land_ratio": 0.7, "scenario_hash": "abc"})
 
 
 def manoeuvre(duration, v0, v1, ay_peak, seed=0):
