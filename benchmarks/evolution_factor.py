@@ -20,15 +20,24 @@ of it; mu is Huemer's law (Table 5) at 5 mm/s at those pressures.
 
 Part 2 runs the reference tyre at 20 m/s, 4.5 kN, at the calm point (0.5 deg, 0.3 % drive
 slip) and at 1, 3 and 6 deg, under the plain law and with f_w at the ends and the middle of
-that range, and prints the ratio (with f_w / without). Ends with
+that range, and prints the ratio (with f_w / without).
+
+Part 3 puts the reference tread on an LAT100-like patch: the protocol's speeds and slip angles
+(Table 3), a 15 mm parabolic patch at the LAT wheel's mean pressure (75 N over 19 mm x 15 mm;
+the tyre file's bounds ask for a tread 50 mm wide, so the load is scaled to it), no voids,
+Huemer friction (Table 5), the structure rigid; it prints how many times the plain law's wear
+exceeds that with f_w at the reference A_node, to compare with seed 000's "up to 25 times".
+The tread's brushes are the reference tyre's 8 mm blocks, not a solid wheel's rubber. Ends
+with
 
     RESULT node_area_low_mm2=.. node_area_high_mm2=.. calm_factor=.. factor_3deg=..
+           lat_overestimate_min=.. lat_overestimate_max=..
 
 the factors at the reference A_node (parrt.wear.SEED_000_EVOLUTION). Run:
 
     python benchmarks/evolution_factor.py
 
-About two minutes on one core after compilation.
+About three minutes on one core after compilation.
 """
 
 from __future__ import annotations
@@ -60,6 +69,35 @@ CONDITIONS = {"calm (0.5 deg, 0.3 % drive slip)": RigCondition(20.0, math.radian
               "1 deg": RigCondition(20.0, math.radians(1.0), 0.0, 0.0, 4500.0),
               "3 deg": RigCondition(20.0, math.radians(3.0), 0.0, 0.0, 4500.0),
               "6 deg": RigCondition(20.0, math.radians(6.0), 0.0, 0.0, 4500.0)}
+
+
+# LAT100 protocol (Table 3): speed [km/h], slip angle [deg]
+LAT_CONDITIONS = ((25.0, 16.0), (12.0, 16.0), (2.5, 13.0), (25.0, 9.0), (12.0, 9.0), (2.5, 9.0),
+                  (25.0, 5.5), (12.0, 5.5), (2.5, 5.5))
+LAT_WIDTH = 0.05  # m: the narrowest tread the tyre file accepts
+
+
+def lat_overestimates(tyre) -> list[float]:
+    """Plain wear over wear with f_w on an LAT100-like patch, for each protocol condition."""
+    pressure = FZ_SEGMENT / (SEGMENT_WIDTH * LAT_CONTACT_LENGTH) * 1e6  # Pa
+    length = LAT_CONTACT_LENGTH * 1e-3
+    fz = pressure * LAT_WIDTH * length
+    patch = (tyre.replace(unloaded_radius=0.15, tread_width=LAT_WIDTH, land_ratio=1.0,
+                          circumferential_pitch=0.001, lateral_rows=6)
+             .with_law("friction", "huemer", **HUEMER)
+             .with_law("footprint", "parabolic", half_length=length / 2.0))
+    plain = dict(tyre.wear.values)
+    ratios = []
+    for kmh, degrees in LAT_CONDITIONS:
+        condition = RigCondition(kmh / 3.6, math.radians(degrees), 0.0, 0.0, fz)
+        rates = [steady_state(TyreModel(patch.with_law("wear", law, **values)), condition,
+                              rigid=True).wear_rate
+                 for law, values in (("energy_rate", plain),
+                                     ("energy_rate_evolution",
+                                      {**plain, **SEED_000_EVOLUTION}))]
+        ratios.append(rates[0] / rates[1])
+        print(f"  {kmh:4.1f} km/h {degrees:4.1f} deg: plain / with f_w = {ratios[-1]:.1f}")
+    return ratios
 
 
 def huemer_mu(pressure: float, speed: float) -> float:
@@ -123,10 +161,13 @@ def main() -> None:
             cells.append(f"A_node {area * 1e6:.2f} mm2: x{factor:.4f}")
         print(f"  {point:34s} plain {base / condition.speed * 1e6:.4g} g/km   "
               + "   ".join(cells))
+    print("\nPart 3: the reference tread on an LAT100-like patch (Table 3 conditions)")
+    lat = lat_overestimates(tyre)
     reference = SEED_000_EVOLUTION["A_node"]
     print(f"RESULT node_area_low_mm2={low:.2f} node_area_high_mm2={high:.2f} "
           f"calm_factor={factors[(next(iter(CONDITIONS)), reference)]:.4f} "
-          f"factor_3deg={factors[('3 deg', reference)]:.4f}")
+          f"factor_3deg={factors[('3 deg', reference)]:.4f} "
+          f"lat_overestimate_min={min(lat):.1f} lat_overestimate_max={max(lat):.1f}")
 
 
 if __name__ == "__main__":
