@@ -1,9 +1,8 @@
 """Wear laws of the tread: the ``wear`` slot.
 
 Each entry turns a brush's frictional power, normal force and sliding speed into lost mass
-(:func:`parrt.kernels.wear_mass_increment`). Wear depth follows from mass as
-``h = m / (rho A_cell)`` with the brush's rubber area, so worn volume times density equals lost
-mass by construction.
+(:func:`parrt.kernels.wear_mass_increment`). The worn depth of the rubber follows from mass as
+``h = m / (rho A_cell)`` with the brush's rubber area (:func:`wearmaps.maps.rubber_depth`).
 """
 
 from __future__ import annotations
