@@ -83,8 +83,8 @@ def load_run_scenario(file: str | Path) -> dict[str, Any]:
                          "replay the lap's hub histories on the worn brush tyre alone; a "
                          "coupled lap would need the car driven anew on the worn tyres)")
     text = file.read_text(encoding="utf-8")
-    return {"file": file, "name": read_text(data, "name", file.stem, file=file), "drive": drive, "tyre": tyre,
-            "wheels": wheels, "chunk": chunk, "coupling": coupling,
+    return {"file": file, "name": read_text(data, "name", file.stem, file=file), "drive": drive,
+            "tyre": tyre, "wheels": wheels, "chunk": chunk, "coupling": coupling,
             "grid": _load_grid(data, file), "mileage": mileage, "text": text,
             "hash": hashlib.sha256(text.encode()).hexdigest()[:16]}
 
