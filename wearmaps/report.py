@@ -35,10 +35,10 @@ def transverse_profiles(results: xr.Dataset) -> str:
     fig, ax = plt.subplots(figsize=(7, 4))
     y = results["y"].values * 1e3
     for wheel in results["wheel"].values:
-        ax.plot(y, results["rubber_depth_profile"].sel(wheel=wheel).values * 1e9, marker=".",
+        ax.plot(y, results["rubber_depth_profile"].sel(wheel=wheel).values * 1e6, marker=".",
                 label=str(wheel))
     ax.set_xlabel("lateral position y [mm] (ISO: + left)")
-    ax.set_ylabel("worn rubber depth, mean around [nm]")
+    ax.set_ylabel("worn rubber depth, mean around [µm]")
     ax.set_title("transverse worn profiles")
     ax.grid(True, alpha=0.3)
     ax.legend()
@@ -48,20 +48,33 @@ def transverse_profiles(results: xr.Dataset) -> str:
 
 def wear_maps(results: xr.Dataset) -> str:
     """Worn depth over the rolling surface (theta, y) of every wheel (PNG, base64)."""
+    return _png(wear_map_figure(results))
+
+
+def wear_map_figure(results: xr.Dataset):
+    """The figure of :func:`wear_maps`: one panel per wheel run, a shared colour scale."""
     plt = _pyplot()
     wheels = list(results["wheel"].values)
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=True, sharey=True)
-    depth = results["rubber_depth"].values * 1e9
+    # one panel per wheel that was run: 1 x n up to two wheels, 2 x 2 beyond
+    rows, columns = (1, len(wheels)) if len(wheels) <= 2 else (2, 2)
+    fig, axes = plt.subplots(rows, columns, figsize=(5 * columns, 3.5 * rows + 0.5),
+                             sharex=True, sharey=True, squeeze=False)
+    depth = results["rubber_depth"].values * 1e6
     top = float(depth.max()) or 1.0
-    for ax, wheel in zip(axes.ravel(), wheels, strict=False):
+    shown = []
+    for index, ax in enumerate(axes.ravel()):
+        if index >= len(wheels):
+            ax.remove()
+            continue
+        shown.append(ax)
         image = ax.pcolormesh(results["y"].values * 1e3, np.degrees(results["theta"].values),
-                              depth[wheels.index(wheel)], vmin=0.0, vmax=top, shading="nearest",
+                              depth[index], vmin=0.0, vmax=top, shading="nearest",
                               cmap="magma")
-        ax.set_title(str(wheel))
+        ax.set_title(str(wheels[index]))
         ax.set_xlabel("y [mm]")
         ax.set_ylabel("theta [deg]")
-    fig.colorbar(image, ax=axes, label="worn rubber depth [nm]")
-    return _png(fig)
+    fig.colorbar(image, ax=shown, label="worn rubber depth [µm]")
+    return fig
 
 
 def section_bars(results: xr.Dataset) -> str:
@@ -224,6 +237,23 @@ def summary_row(wheel: str, wear_mass: np.ndarray, distance: float, rate: float,
     }
 
 
+#: How the notes of a results file (attributes ``note_*``) are headed for a reader.
+NOTE_LABELS = {
+    "note_coupling": "How the car and the tyres were coupled",
+    "note_grid": "Brush grid",
+    "note_lap": "Lap",
+    "note_not_drivable": "Sections the car could not drive as the track asks",
+    "note_ratios": "Depth rate of each wheel relative to the most worn",
+    "note_wheel_order": "Which wheel wears most",
+    "note_mileage": "Long mileage",
+}
+
+
+def note_label(key: str) -> str:
+    """A reader's heading for the note attribute ``key``."""
+    return NOTE_LABELS.get(key, key.removeprefix("note_").replace("_", " ").capitalize())
+
+
 def write_report(results: xr.Dataset, path: str | Path, title: str, summary_rows: list[dict],
                  extra_images: dict[str, str]) -> Path:
     """Write the self-contained HTML report (images embedded)."""
@@ -239,7 +269,7 @@ def write_report(results: xr.Dataset, path: str | Path, title: str, summary_rows
         km = results["mileage_distance"].values[-1] / 1e3
         figures = (f"<h2>Long mileage: {km:g} km</h2>{_table(mileage_rows(results))}"
                    f"<img src='data:image/png;base64,{mileage_profiles(results)}'/>") + figures
-    notes = "".join(f"<li>{html.escape(str(k))}: {html.escape(str(v))}</li>"
+    notes = "".join(f"<li><b>{html.escape(note_label(k))}:</b> {html.escape(str(v))}</li>"
                     for k, v in results.attrs.items() if k.startswith("note_"))
     page = f"""<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>
 <style>body{{font-family:sans-serif;max-width:1100px;margin:auto}}table{{border-collapse:collapse}}

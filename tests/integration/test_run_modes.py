@@ -79,9 +79,15 @@ def test_an_unknown_coupling_lists_the_valid_ones(tmp_path):
     (MILEAGE.replace("interval: 50000", "intervall: 50000"), "mileage.intervall", "intervall:",
      "did you mean 'interval'"),
     (MILEAGE.replace("distance: 150000", "distance: -1"), "mileage.distance", "distance:",
-     "positive distance"),
+     r"a distance \[m\] > 0"),
     (MILEAGE.replace("distance: 150000", "distance: .inf"), "mileage.distance", "distance:",
-     "positive distance"),
+     "a finite number"),
+    # plausibility: further than the life of a tread many times over
+    (MILEAGE.replace("distance: 150000", "distance: 1e15"), "mileage.distance", "distance:",
+     "the life of a tread"),
+    # an update interval longer than the whole mileage never feeds the profile back
+    (MILEAGE.replace("interval: 50000", "interval: 500000"), "mileage.interval", "interval:",
+     "never be fed back"),
     (MILEAGE.replace("interval: 50000", "interval: far"), "mileage.interval", "interval:",
      "a number"),
     (MILEAGE.replace("feedback: footprint", "feedback: footprnt"), "mileage.feedback",

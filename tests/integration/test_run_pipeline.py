@@ -69,3 +69,35 @@ def test_right_hand_curve_wears_the_outer_left_front_most(run_dir):
     assert note.startswith("right-hand curves carry")
     assert "LF wears most; the outer front of those curves, LF, is at 1.00 of it" in note
     assert note in (run_dir / "report.html").read_text()
+
+
+def test_report_shows_every_figure_in_a_browser(run_dir):
+    """The report as a person sees it: Chromium decodes every figure and none is blank."""
+    from tests.integration.browser import chromium, rendered_figures
+
+    if chromium() is None:
+        pytest.skip("Chromium is not installed (Debian package chromium; .ci/run installs it)")
+    figures = rendered_figures(run_dir / "report.html")
+    titles = [figure["title"] for figure in figures]
+    for expected in ("Transverse worn profiles", "Wear maps over the rolling surface",
+                     "Mass lost per track section", "Friction circle of the tyre (test rig)"):
+        assert expected in titles
+    for figure in figures:
+        assert figure["width"] > 100 and figure["height"] > 100, figure
+        assert figure["colours"] > 20, figure  # axes, text and data, not a blank image
+        assert figure["shown_width"] <= 1100, figure  # fits the page
+
+
+def test_wear_maps_have_a_panel_for_each_wheel_run_and_no_empty_one():
+    from wearmaps.report import wear_map_figure
+
+    for wheels in (["RF"], ["LF", "RF"], ["LF", "RF", "RR"], ["LF", "RF", "LR", "RR"]):
+        depth = np.random.default_rng(0).random((len(wheels), 12, 4)) * 1e-6
+        results = xr.Dataset({"rubber_depth": (("wheel", "theta", "y"), depth)},
+                             coords={"wheel": wheels, "theta": np.linspace(0, 6.0, 12),
+                                     "y": np.linspace(-0.06, 0.06, 4)})
+        figure = wear_map_figure(results)
+        panels = [ax for ax in figure.axes if ax.get_label() != "<colorbar>"]
+        assert sorted(ax.get_title() for ax in panels) == sorted(wheels)
+        assert all(ax.collections for ax in panels)  # each panel holds its map
+        assert len(figure.axes) == len(wheels) + 1  # the panels and one colour bar
