@@ -22,6 +22,7 @@ import hashlib
 import io
 import json
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +31,7 @@ import typer
 from parrt.files import check_output_directory
 from parrt.inputs import InputError, check_keys, key_line, load_yaml, mapping_line, read_text
 from scenarios.cli import app
-from scenarios.progress import WORKERS_HELP, default_workers
+from scenarios.progress import WORKERS_HELP, StageProgress, default_workers
 
 SCENARIO_KEYS = ("name", "description", "vehicle", "track", "tyre", "tyre_table", "driver",
                  "simulation")
@@ -104,9 +105,13 @@ def read_drive_scenario(file: str | Path) -> dict[str, Any]:
     return out
 
 
-def load_drive_scenario(file: str | Path, *, workers: int = 1) -> dict[str, Any]:
+def load_drive_scenario(file: str | Path, *, workers: int = 1,
+                        progress: Callable[[str, int, int], None] | None = None
+                        ) -> dict[str, Any]:
     """Read and validate a drive scenario (:func:`read_drive_scenario`), then build its tyre
     table (test rig, cached) or read the one it names; returns its validated pieces.
+
+    ``progress(stage, done, total)`` hears of the characterisation's rig points.
 
     Raises
     ------
@@ -126,7 +131,9 @@ def load_drive_scenario(file: str | Path, *, workers: int = 1) -> dict[str, Any]
         from parrt.parameters import load_tyre
         from parrt.testrig import cached_table
 
-        table, _ = cached_table(load_tyre(read["tyre_file"]), workers=workers)
+        points = None if progress is None else (
+            lambda done, total: progress("characterisation", done, total))
+        table, _ = cached_table(load_tyre(read["tyre_file"]), workers=workers, progress=points)
         tyre = TableTyre.from_dataset(table, source=f"{read['tyre_file']} (test rig, cached)")
     text = scenario_text(read["data"])
     return {"vehicle": read["vehicle"], "track": read["track"], "driver": read["driver"],
@@ -183,8 +190,11 @@ def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
     from vehicle.datasets import write_dataset
 
     check_output_directory(output)
-    pieces = load_drive_scenario(scenario, workers=workers)
-    ds, findings, summary = run_drive(pieces, strict=strict, scenario=scenario)
+    with StageProgress() as progress:
+        pieces = load_drive_scenario(scenario, workers=workers, progress=progress)
+        progress("vehicle", 0, 1)
+        ds, findings, summary = run_drive(pieces, strict=strict, scenario=scenario)
+        progress("vehicle", 1, 1)
     target = write_dataset(ds, Path(output) / "vehicle_run.nc")
     typer.echo(f"wrote {target}")
     if plots:

@@ -162,7 +162,7 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
     from wearmaps.report import summary_row, wheel_order_note, write_report
 
     scenario = load_run_scenario(file)
-    pieces = load_drive_scenario(scenario["drive"], workers=workers)
+    pieces = load_drive_scenario(scenario["drive"], workers=workers, progress=progress)
     scenario["tyre_file"] = scenario["tyre"] or pieces["tyre_file"]
     if scenario["tyre_file"] is None:
         raise InputError("the wear run needs the tyre's parameters, not only its table",

@@ -8,7 +8,7 @@ import typer
 
 from parrt.files import check_output_directory
 from scenarios.cli import app
-from scenarios.progress import WORKERS_HELP, default_workers, interactive
+from scenarios.progress import WORKERS_HELP, StageProgress, default_workers
 
 
 @app.command("run")
@@ -25,12 +25,9 @@ def run(scenario: Path = typer.Argument(..., help="wear scenario YAML"),
 
     from scenarios.pipeline import run_scenario
 
-    def progress(stage: str, done: int, total: int) -> None:
-        if interactive():
-            typer.echo(f"{stage}: {done}/{total}", err=True)
-
     check_output_directory(output)
-    results, rows = run_scenario(scenario, output, workers=workers, progress=progress)
+    with StageProgress() as progress:
+        results, rows = run_scenario(scenario, output, workers=workers, progress=progress)
     view = Table(title=f"{results.attrs.get('tyre', 'tyre')}: {results.attrs['note_lap']}")
     for column in rows[0]:
         view.add_column(escape(column), justify="right")

@@ -117,9 +117,12 @@ def _two_stage(scenario: dict[str, Any], pieces: dict[str, Any], tyre, pool: Whe
     from parrt.simulate import HubHistory
     from scenarios.drive_command import run_drive
 
+    if progress:
+        progress("vehicle", 0, 1)
     vehicle_run, _, summary = run_drive(pieces)
     if progress:
-        progress("vehicle", 0, len(scenario["wheels"]))
+        progress("vehicle", 1, 1)
+        progress("tyres", 0, len(scenario["wheels"]))
     grid = scenario["grid"]
     jobs = [(str(scenario["tyre_file"]), HubHistory.from_vehicle_run(vehicle_run, wheel),
              scenario["chunk"], grid["pitch"], grid["rows"], None)

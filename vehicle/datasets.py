@@ -61,6 +61,13 @@ _WHEEL = (
 )
 
 
+#: CF standard names of the chassis channels that have one with the same meaning and sign.
+#: Time is seconds from the start of the run, not from a calendar date, so it takes no
+#: ``standard_name: time`` (CF ties that to ``seconds since <date>``); CF's platform yaw, roll
+#: and pitch are in degrees with signs of their own, not ISO 8855's.
+STANDARD_NAMES = {"speed": "platform_speed_wrt_ground"}
+
+
 def to_dataset(run: DriveRun, *, scenario: str = "", scenario_hash: str = "",
                version: str = "") -> xr.Dataset:
     """Build the Dataset of a run."""
@@ -68,7 +75,10 @@ def to_dataset(run: DriveRun, *, scenario: str = "", scenario_hash: str = "",
     time = rec[:, vk.C_T]
     data = {}
     for name, col, units, long_name in _CHASSIS:
-        data[name] = ("time", rec[:, col].copy(), {"units": units, "long_name": long_name})
+        attrs = {"units": units, "long_name": long_name}
+        if name in STANDARD_NAMES:
+            attrs["standard_name"] = STANDARD_NAMES[name]
+        data[name] = ("time", rec[:, col].copy(), attrs)
     index = rec[:, vk.C_SECTION].astype(np.int64)
     labels = np.array(run.path.labels, dtype=object)[index]
     data["section"] = ("time", labels.astype(str).astype(object),

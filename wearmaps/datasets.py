@@ -84,7 +84,9 @@ def results_dataset(wheels: list[str], theta: np.ndarray, y: np.ndarray, wear_ma
             data[f"vehicle_{name}"] = ("time", variable.values,
                                        {**variable.attrs, "long_name": "vehicle: "
                                         + variable.attrs.get("long_name", name)})
-    data = data.assign_coords(time=("time", hub["time"].values, {"units": "s"}))
+    data = data.assign_coords(time=("time", hub["time"].values,
+                                    {"units": "s", "long_name": "time from the start of the run",
+                                     "axis": "T"}))
     return data
 
 
