@@ -7,8 +7,10 @@ import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import xarray as xr
+if TYPE_CHECKING:  # imported where needed: the command line starts without xarray
+    import xarray as xr
 
 
 def _alive(pid: int) -> bool:

@@ -5,20 +5,18 @@ from __future__ import annotations
 import dataclasses
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import typer
-import xarray as xr
 
-from parrt.datasets import write_atomic
 from parrt.files import atomic_output, check_output_directory
 from parrt.inputs import InputError
-from parrt.model import TyreModel
-from parrt.parameters import load_tyre
-from parrt.plots import combined_slip_diagram, pure_slip_curves
-from parrt.testrig import TableGrid, cached_table, characterisation_jobs
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers, progress_bar
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 
 def table_summary(table: xr.Dataset, vertical_stiffness: float) -> dict[str, float]:
@@ -75,6 +73,12 @@ def testrig(
                                        "grid's"),
 ) -> None:
     """Characterise a tyre on the test rig: writes DIR/tyre_table.nc and its diagrams."""
+    from parrt.datasets import write_atomic
+    from parrt.model import TyreModel
+    from parrt.parameters import load_tyre
+    from parrt.plots import combined_slip_diagram, pure_slip_curves
+    from parrt.testrig import TableGrid, cached_table, characterisation_jobs
+
     check_output_directory(output)
     tyre = load_tyre(tyre_file)
     grid = TableGrid.quick() if quick else TableGrid()
