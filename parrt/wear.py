@@ -17,6 +17,29 @@ _SEED_000 = "seed 000 (energy-rate wear of tread rubber), eqs. 13, 16-17 and Tab
 _POWER_LAW = PAPER_002 + ", eqs. 5-6"
 
 
+#: Frictional power density at which wear constants are compared with measured ones [W m-2]:
+#: 0.3 MPa of shear sliding at 0.3 m/s, the order of a tyre's sliding zone in a curve.
+REFERENCE_POWER_DENSITY = 1.0e5
+#: How far a wear rate may lie from the measured one at that power density: tread compounds
+#: and road surfaces span about a decade each in abrasion (Grosch), so two decades either way.
+WEAR_BAND = 100.0
+#: Seed 000's Table 6 (k_w = 7.783e-5 mm2/N with w in N/(mm s), a_w = 1.1017) in SI.
+SEED_000_RATE = {"k_w": 3.855e-11, "a_w": 1.1017}
+#: Seed 002's law with the constants that give the calm-point wear of seed 000's (docs/tyre.md).
+SEED_002_MASS = {"k_1": 1.5e-10, "k_2": 1.25}
+
+
+def _band_problem(name: str, law: str, value: float, measured: float, unit: str
+                  ) -> list[tuple[str, str, str]]:
+    if measured / WEAR_BAND <= value <= measured * WEAR_BAND:
+        return []
+    return [(name, f"{law} gives {value:.3g} {unit} at {REFERENCE_POWER_DENSITY:g} W/m2 of "
+             f"frictional power density, {value / measured:.3g} times the measured "
+             f"{measured:.3g}", f"a rate within {WEAR_BAND:g} times the measured one either "
+             "way (tread compounds and roads span about two decades); `wear: {model: none}` "
+             "turns wear off")]
+
+
 def _power_law_parameters() -> tuple[Parameter, ...]:
     return (
         Parameter("k_1", "kg m-2 (W m-2)-k_2", 0.0, 1.0,
@@ -49,9 +72,16 @@ class PowerLaw(Law):
     source = _POWER_LAW
     parameters = _power_law_parameters()
 
+    @classmethod
+    def relation_problems(cls, values) -> list[tuple[str, str, str]]:
+        def mass(v):
+            return v["k_1"] * REFERENCE_POWER_DENSITY ** v["k_2"]
+
+        return _band_problem("k_1", "k_1 w**k_2", mass(values), mass(SEED_002_MASS), "kg/m2")
+
 
 @WEAR_LAWS.register("power_law_sliding_distance")
-class PowerLawSlidingDistance(Law):
+class PowerLawSlidingDistance(PowerLaw):
     """Local power law over a covered area of the brush's width times the distance it slides.
 
     Eq. 6 of seed 002 with the magnitude of the sliding speed where the paper writes its
@@ -63,7 +93,6 @@ class PowerLawSlidingDistance(Law):
 
     code = 2
     source = _POWER_LAW + " (sliding speed magnitude in place of v_x)"
-    parameters = _power_law_parameters()
 
 
 @WEAR_LAWS.register("energy_rate")
@@ -81,6 +110,13 @@ class EnergyRate(Law):
         Parameter("k_w", "m s-1 (W m-2)-a_w", 0.0, 1.0, "wear-rate intensity", _SEED_000),
         Parameter("a_w", "1", 0.1, 5.0, "wear-rate exponent", _SEED_000),
     )
+
+    @classmethod
+    def relation_problems(cls, values) -> list[tuple[str, str, str]]:
+        def rate(v):
+            return v["k_w"] * REFERENCE_POWER_DENSITY ** v["a_w"]
+
+        return _band_problem("k_w", "k_w w**a_w", rate(values), rate(SEED_000_RATE), "m/s")
 
 
 @WEAR_LAWS.register("energy_rate_evolution")
@@ -117,7 +153,10 @@ class Archard(Law):
 
     code = 5
     source = "Archard; seeds 001 and 003 (dh/dt = k p v_s)"
-    parameters = (Parameter("k", "Pa-1", 0.0, 1e-6, "dimensional Archard coefficient", source),)
+    # from a thermoplastic on steel (seed 003: 4.78e-15) to rubber on an abrasive surface
+    # (seed 000's constants near a_w = 1: about 4e-11)
+    parameters = (Parameter("k", "Pa-1", 1e-18, 1e-9, "dimensional Archard coefficient, "
+                            "polymers on steel to rubber on abrasive surfaces", source),)
 
 
 # seed 000's evolution parameters in SI (Table 6: E_w0 = 2.879 N mm, p_w = 0.03) with the

@@ -309,3 +309,32 @@ def test_refreshed_tables_need_the_car_on_the_brush_tyre(tmp_path):
     assert caught.value.key == "mileage.refresh_tables"
     assert caught.value.line == line_of(file, "refresh_tables")
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(("wheels", "fragment"), [
+    ("5", "a list of distinct wheels"),
+    ("[]", "a list of distinct wheels"),
+    ("{LF: 1}", "a list of distinct wheels"),
+    ("[LF, LF]", "wheel LF given twice"),
+    ("[LF, FR]", "did you mean"),
+])
+def test_wheel_lists_that_make_no_sense_are_refused(tmp_path, wheels, fragment):
+    file = scenario(tmp_path, "", wheels=wheels)
+    with pytest.raises(InputError) as info:
+        load_run_scenario(file)
+    assert info.value.key == "wheels" and info.value.line == line_of(file, "wheels:")
+    assert fragment in str(info.value)
+
+
+def test_a_mileage_of_more_laps_than_a_run_can_simulate_is_refused_before_the_lap(tmp_path):
+    from scenarios.mileage_run import MAX_INTERVALS, mileage_plan
+
+    extra = MILEAGE.replace("distance: 150000", "distance: 1e8").replace(
+        "interval: 50000", "interval: 20")
+    file = scenario(tmp_path, extra)
+    settings = load_run_scenario(file)["mileage"]
+    with pytest.raises(InputError, match=f"at most {MAX_INTERVALS} intervals") as info:
+        mileage_plan(settings, 13.0)
+    assert info.value.key == "mileage.interval"
+    assert main(["run", str(file), "-o", str(tmp_path / "out")]) == 2
+    assert not (tmp_path / "out").exists()
