@@ -12,6 +12,8 @@ Scenario keys (paths relative to the scenario file)::
     coupling    entry of COUPLING (optional): two_stage (default, seed 002) or coupled
     grid        brush grid override (optional): pitch [m] and/or rows
     mileage     long mileage (optional): see scenarios.mileage_run
+    sweep       sensitivity sweep for `parrt sweep` (optional; `parrt run` runs the nominal
+                case): see scenarios.sweep_schema
 """
 
 from __future__ import annotations
@@ -41,7 +43,8 @@ from scenarios.mileage_run import load_mileage
 from scenarios.run_modes import COUPLING, LapRun, Progress, WheelPool
 from wearmaps.datasets import WHEELS
 
-SCENARIO_KEYS = ("name", "drive", "tyre", "wheels", "chunk", "coupling", "grid", "mileage")
+SCENARIO_KEYS = ("name", "drive", "tyre", "wheels", "chunk", "coupling", "grid", "mileage",
+                 "sweep")
 GRID_KEYS = {"pitch": "circumferential_pitch", "rows": "lateral_rows"}
 
 
@@ -127,16 +130,17 @@ def _load_grid(data: Any, file: Path) -> dict[str, float | int | None]:
     return out
 
 
-def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
+def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
                  progress: Progress | None = None) -> tuple[xr.Dataset, list[dict]]:
-    """Run a wear scenario; writes ``results.nc`` and ``report.html`` to ``out``.
+    """Run a wear scenario; writes ``results.nc`` and ``report.html`` to ``out`` (None: writes
+    nothing, for callers that keep what they need of the results, such as a sweep's cases).
 
     Parameters
     ----------
     file
         The scenario (keys: module docstring).
     out
-        Output directory.
+        Output directory, or None to write nothing.
     workers
         Processes for the tyre table and the wheels' brush tyres (two-stage lap and mileage).
     progress
@@ -243,6 +247,8 @@ def run_scenario(file: str | Path, out: str | Path, *, workers: int = 1,
                         tyre_runs["Fy_difference"].values[k]
                         if "Fy_difference" in tyre_runs else None)
             for k, wheel in enumerate(wheels)]
+    if out is None:
+        return results, rows
     out = Path(out)
     # both files are written under temporary names and renamed only once both are complete,
     # so an interrupted run leaves what was there before (or nothing), never half a result
