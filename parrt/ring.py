@@ -81,7 +81,8 @@ def build_structure(tyre: TyreParameters, fz: float, spin: float) -> Structure:
     fz
         Vertical load [N], for the load-dependent elements.
     spin
-        Ring spin rate [rad/s], for the gyroscopic terms.
+        Ring spin rate about +y [rad/s], for the gyroscopic terms: positive rolling forward
+        (``parrt.rig.RigCondition.spin``).
     """
     v = tyre.values
     e = scaled_elements(tyre, fz)
@@ -112,10 +113,13 @@ def build_structure(tyre: TyreParameters, fz: float, spin: float) -> Structure:
     # residual vertical and camber damping act between ring and road (through the footprint)
     damping[RING_Z, RING_Z] += e["R_rz"]
     damping[RING_CAMBER, RING_CAMBER] += e["R_rc"]
-    # gyroscopic coupling of the spinning ring: M_x = -I_s Omega psi_dot, M_z = I_s Omega phi_dot
+    # gyroscopic coupling of the spinning ring. Rolling forward it spins about +y (ISO), and a
+    # camber phi (about x) and yaw psi (about z) tilt its axis to y + phi z - psi x, so
+    # L = I_s Omega (y + phi z - psi x) + I_t (phi_dot x + psi_dot z) and
+    # dL/dt = M: I_t phi_ddot - I_s Omega psi_dot = M_x, I_t psi_ddot + I_s Omega phi_dot = M_z
     gyro = v["ring_spin_inertia"] * spin
-    damping[RING_CAMBER, RING_YAW] += gyro
-    damping[RING_YAW, RING_CAMBER] -= gyro
+    damping[RING_CAMBER, RING_YAW] -= gyro
+    damping[RING_YAW, RING_CAMBER] += gyro
     return Structure(mass, damping, stiffness)
 
 

@@ -6,10 +6,13 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from parrt.footprint import solve_footprint
 from parrt.grid import build_grid
 from parrt.kernels import N_STRUCTURE, RING_CAMBER, RING_YAW, newmark_step
+from parrt.parameters import TyreParameters
+from parrt.rig import RigCondition
 from parrt.ring import build_structure, lateral_stiffness, scaled_elements
 
 FZ = 4500.0
@@ -39,13 +42,80 @@ def test_undamped_ring_with_gyroscopic_terms_conserves_energy(reference_tyre):
     assert energy() == pytest.approx(start, rel=1e-9)
 
 
-def test_spinning_ring_couples_camber_and_yaw(reference_tyre):
-    structure = build_structure(reference_tyre, FZ, spin=60.0)
-    expected = reference_tyre["ring_spin_inertia"] * 60.0
-    assert structure.damping[RING_CAMBER, RING_YAW] == pytest.approx(expected)
-    assert structure.damping[RING_YAW, RING_CAMBER] == pytest.approx(-expected)
-    still = build_structure(reference_tyre, FZ, spin=0.0)
-    assert still.damping[RING_CAMBER, RING_YAW] == 0.0
+def free_ring(tyre):
+    """The tyre's ring with every sidewall and residual element removed: a free spinning disc.
+
+    Built past the parameter bounds (which keep the elements positive) on purpose.
+    """
+    values = dict(tyre.values)
+    for name in values:
+        if name[:3] in ("K_s", "K_r", "R_s", "R_r"):
+            values[name] = 0.0
+    return TyreParameters(tyre.name, values, tyre.friction, tyre.wear, tyre.footprint)
+
+
+def euler_disc_axis(spin_inertia, tilt_inertia, spin, torque, times):
+    """Spin axis of a free axisymmetric disc under a constant space-fixed torque, from Euler's
+    rigid-body equations (nonlinear, body frame) and the attitude kinematics ``dR/dt = R [w]x``.
+
+    Starts unrotated, spinning at ``spin`` [rad/s] about +y. Returns the body y axis in space
+    at ``times`` [s], ``(len(times), 3)``.
+    """
+    inertia = np.array([tilt_inertia, spin_inertia, tilt_inertia])
+
+    def rates(_, state):
+        attitude = state[:9].reshape(3, 3)
+        omega = state[9:]
+        cross = np.array([[0.0, -omega[2], omega[1]], [omega[2], 0.0, -omega[0]],
+                          [-omega[1], omega[0], 0.0]])
+        body_torque = attitude.T @ torque
+        omega_dot = (body_torque - np.cross(omega, inertia * omega)) / inertia
+        return np.concatenate([(attitude @ cross).ravel(), omega_dot])
+
+    start = np.concatenate([np.eye(3).ravel(), [0.0, spin, 0.0]])
+    solution = solve_ivp(rates, (0.0, times[-1]), start, t_eval=times, method="DOP853",
+                         rtol=1e-12, atol=1e-14)
+    return solution.y[:9].T.reshape(-1, 3, 3)[:, :, 1]
+
+
+def test_spinning_ring_precesses_as_eulers_equations_say(reference_tyre):
+    """A torque about +z on a ring rolling forward rolls it about +x (dL/dt = M with L along
+    +y), and the camber and yaw of build_structure's M q'' + C q' + K q = f follow the spin
+    axis of a free disc integrated from Euler's equations, nutation included."""
+    radius = reference_tyre["unloaded_radius"]
+    spin = RigCondition(20.0, 0.0, 0.0, 0.0, FZ).spin(radius)
+    # the rig's spin for forward rolling is positive: about +y, v_centre = (spin y) x (R z)
+    assert spin > 0.0
+    structure = build_structure(free_ring(reference_tyre), FZ, spin)
+    assert not structure.stiffness.any()
+    torque = 0.2  # N m about +z: precession at torque / (I_s spin), ~0.3 mrad in the window
+    force = np.zeros(N_STRUCTURE)
+    force[RING_YAW] = torque
+    mass_inverse = np.linalg.inv(structure.mass)
+
+    def linear(_, state):
+        q, v = state[:N_STRUCTURE], state[N_STRUCTURE:]
+        return np.concatenate([v, mass_inverse @ (force - structure.damping @ v
+                                                  - structure.stiffness @ q)])
+
+    spin_inertia = reference_tyre["ring_spin_inertia"]
+    tilt_inertia = reference_tyre["ring_tilt_inertia"]
+    nutation = spin_inertia * spin / tilt_inertia
+    times = np.linspace(0.0, 3.0 * 2.0 * math.pi / nutation, 301)  # three nutation periods
+    ring = solve_ivp(linear, (0.0, times[-1]), np.zeros(2 * N_STRUCTURE), t_eval=times,
+                     method="DOP853", rtol=1e-12, atol=1e-16).y
+    axis = euler_disc_axis(spin_inertia, tilt_inertia, spin, np.array([0.0, 0.0, torque]),
+                           times)
+    # the axis of a ring cambered by phi and yawed by psi is y + phi z - psi x
+    camber = np.arctan2(axis[:, 2], axis[:, 1])
+    yaw = np.arctan2(-axis[:, 0], axis[:, 1])
+    # rolled about +x, at the mean precession rate torque / (I_s spin)
+    assert camber[-1] == pytest.approx(torque / (spin_inertia * spin) * times[-1], rel=0.02)
+    np.testing.assert_allclose(ring[RING_CAMBER], camber, atol=1e-5 * np.abs(camber).max())
+    np.testing.assert_allclose(ring[RING_YAW], yaw, atol=1e-5 * np.abs(yaw).max())
+    # the yaw torque moves nothing else of the free ring
+    others = [dof for dof in range(N_STRUCTURE) if dof not in (RING_CAMBER, RING_YAW)]
+    assert not ring[others].any()
 
 
 def test_lateral_stiffness_is_the_series_of_its_springs(reference_tyre):
