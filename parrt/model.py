@@ -175,8 +175,14 @@ class TyreModel:
 
     def stepping_matrices(self, fz: float, spin: float, dt: float
                           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Mass, damping and Newmark effective-stiffness inverse for a step (cached)."""
-        key = (round(fz, 6), round(spin, 9), dt)
+        """Mass, damping and Newmark effective-stiffness inverse for a step (cached).
+
+        Keyed by the exact inputs: a key rounded from them would hand a later call the
+        matrices of an earlier, slightly different load or spin, and make a run's results
+        depend on what the model computed before. Callers that want reuse pass values on a
+        grid (:mod:`scenarios.coupled`).
+        """
+        key = (float(fz), float(spin), float(dt))
         if key not in self._stepping:
             if len(self._stepping) > 64:
                 self._stepping.clear()
@@ -188,10 +194,11 @@ class TyreModel:
     def footprint(self, fz: float, tilt: float = 0.0,
                   worn_rows: np.ndarray | None = None) -> Footprint:
         """Footprint at load ``fz`` [N], ring tilt to the road ``tilt`` [rad] and worn rows
-        (default the model's worn depth)."""
+        (default the model's worn depth), cached by the exact inputs (as
+        :meth:`stepping_matrices`; the callers put load and tilt on grids for reuse)."""
         worn_rows = self.worn_depth if worn_rows is None else worn_rows
-        key = (round(fz, 6), round(tilt, 9),
-               b"" if worn_rows is None else np.round(worn_rows, 12).tobytes())
+        key = (float(fz), float(tilt),
+               b"" if worn_rows is None else np.asarray(worn_rows, dtype=float).tobytes())
         if key not in self._footprints:
             if len(self._footprints) > 256:
                 self._footprints.clear()

@@ -50,7 +50,9 @@ def test_an_interrupted_run_leaves_no_results(tmp_path, monkeypatch):
 
 @pytest.fixture(scope="module")
 def cached_runs(tmp_path_factory):
-    """Three runs through the test rig's cache: fresh, reused, and after damaging the entry.
+    """Three runs through the test rig's cache: fresh, reused, and after damaging the entry,
+    all in this process, with a run of another scenario (the mirrored track, other wheels)
+    between the second and the third, so that each repeats the first after a different history.
 
     The characterisation itself is replaced by the analytic table (the test rig's own tests
     cover it), counting how often the cache had to build one.
@@ -67,11 +69,14 @@ def cached_runs(tmp_path_factory):
         patch.setenv("PARRT_CACHE_DIR", str(cache))
         patch.setattr(parrt.testrig, "characterise", characterise)
         scenario = write_run(base / "case", TINY_TRACK, wheels=TWO_WHEELS, tyre="parameters")
+        other = write_run(base / "other", mirrored(TINY_TRACK), wheels="[RF, RR]",
+                          tyre="parameters", chunk=0.003)
         counts = []
         run(scenario, base / "first")
         counts.append(len(built))
         run(scenario, base / "second")
         counts.append(len(built))
+        run(other, base / "between")
         (entry,) = cache.glob("tyre_table_*.nc")
         raw = bytearray(entry.read_bytes())
         raw[len(raw) // 2] ^= 0xFF
@@ -93,34 +98,19 @@ def without_timestamps(data: xr.Dataset) -> xr.Dataset:
         {k: v for k, v in data.attrs.items() if not any(w in k.lower() for w in volatile)})
 
 
-BRUSH_TYRE_OUTPUTS = ("wear_mass", "wear_depth", "transverse_profile", "mass_loss",
-                      "depth_rate", "tyre_Fx", "tyre_Fy", "tyre_Mz", "tyre_friction_power",
-                      "tyre_wear_rate")
-
-
 def test_two_runs_of_a_scenario_give_identical_files(cached_runs):
-    """Everything but the brush tyre's outputs is bit-identical; those agree to 1e-4.
-
-    Now and then (about one full run of this module in four) a repeated brush-tyre run in the
-    same process leaves the first one's path mid-run by ~1e-6 of the wear mass; the cause lies
-    in the tyre model, not in the wear run, and until it is found these outputs are compared
-    to a tolerance far below any physical effect but far above round-off being ignored.
-    """
+    """A run repeated in the same process, after other runs, gives the same bits: the car's
+    outputs and the brush tyres' alike."""
     base, _ = cached_runs
     first = xr.open_dataset(base / "first" / "results.nc")
+    assert float(first["wear_mass"].sum()) > 0.0
     for other in ("second", "third"):
         again = xr.open_dataset(base / other / "results.nc")
-        exact = [name for name in first.data_vars if name not in BRUSH_TYRE_OUTPUTS]
-        xr.testing.assert_identical(without_timestamps(again[exact]),
-                                    without_timestamps(first[exact]))
-        assert without_timestamps(again).attrs == without_timestamps(first).attrs
-        for name in BRUSH_TYRE_OUTPUTS:
-            scale = float(np.abs(first[name].values).max())
-            np.testing.assert_allclose(again[name].values, first[name].values, rtol=1e-4,
-                                       atol=1e-4 * scale, err_msg=f"{other} run, {name}")
-        mass = first["wear_mass"].sum(("theta", "y")).values
-        np.testing.assert_allclose(again["wear_mass"].sum(("theta", "y")).values, mass,
-                                   rtol=1e-5)
+        differing = {name: float(np.abs(again[name].values - first[name].values).max())
+                     for name in first.data_vars
+                     if not np.array_equal(again[name].values, first[name].values)}
+        assert not differing, f"{other} run differs from the first: {differing}"
+        xr.testing.assert_identical(without_timestamps(again), without_timestamps(first))
 
 
 def test_a_mirrored_track_mirrors_the_wear_of_the_wheels(tmp_path):
@@ -136,8 +126,9 @@ def test_a_mirrored_track_mirrors_the_wear_of_the_wheels(tmp_path):
     mass_a = a["wear_mass"].values
     mirrored_b = b["wear_mass"].values[:, :, ::-1]
     assert mass_a.sum() > 0.0
-    # to 1e-4, not round-off: see test_two_runs_of_a_scenario_give_identical_files (a wrong
-    # sign for one side changes the wear by tens of per cent)
-    np.testing.assert_allclose(mirrored_b, mass_a, rtol=1e-4, atol=1e-4 * mass_a.max())
+    # to round-off, not bit for bit: the mirror image sums the rows in the opposite order
+    # (measured 1e-13 of the largest wear; a wrong sign for one side changes it by tens of
+    # per cent)
+    np.testing.assert_allclose(mirrored_b, mass_a, rtol=1e-9, atol=1e-9 * mass_a.max())
     # the wear differs between the front and the rear wheel: the test compares real maps
     assert not np.allclose(mass_a[0].sum(), mass_a[1].sum(), rtol=0.05)

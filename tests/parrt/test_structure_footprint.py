@@ -241,3 +241,21 @@ def test_worn_tread_raises_cornering_stiffness(reference_tyre):
     gain = forces["worn"][0] / forces["new"][0]
     block_gain = forces["worn"][1] / forces["new"][1]
     assert 1.02 < gain < block_gain
+
+
+def test_a_cache_hit_returns_what_a_miss_computes(reference_tyre):
+    """The model's caches do not hand a call the result of an earlier, nearby input: after
+    the matrices and the footprint at a load a micronewton away (and a spin a nanoradian per
+    second away), those at the load itself are what a fresh model computes. Results must not
+    depend on what the model computed before."""
+    from parrt.model import TyreModel
+
+    fz, spin, dt = 4500.0, 60.0, 1e-5
+    used = TyreModel(reference_tyre, pitch=0.01, rows=6)
+    used.stepping_matrices(fz + 4e-7, spin + 4e-10, dt)
+    used.footprint(fz + 4e-7, 1e-10)
+    fresh = TyreModel(reference_tyre, pitch=0.01, rows=6)
+    for a, b in zip(used.stepping_matrices(fz, spin, dt), fresh.stepping_matrices(fz, spin, dt),
+                    strict=True):
+        assert np.array_equal(a, b)
+    assert np.array_equal(used.footprint(fz, 0.0).pressure, fresh.footprint(fz, 0.0).pressure)
