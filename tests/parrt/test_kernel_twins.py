@@ -662,7 +662,8 @@ def stick_slip_counts(kinematics: np.ndarray, flags: np.ndarray, theta_index: np
 
 
 LAYER_CASES = [(friction, wear, coupling)
-               for friction, wear in (("savkoor", "power_law"), ("savkoor", "archard"),
+               for friction, wear in (("savkoor", "energy_rate"),  # the reference pairing
+                                      ("savkoor", "power_law"), ("savkoor", "archard"),
                                       ("huemer", "energy_rate_evolution"),
                                       ("coulomb", "power_law_sliding"),
                                       ("coulomb", "energy_rate"), ("none", "none"))
@@ -764,10 +765,13 @@ def test_newmark_step(tyre):
             scaled_close(x_k, x_t, np.abs(x_k).max(), err_msg=f"{name} at step {step}")
 
 
-ADVANCE_CASES = [("savkoor", "power_law", True, None, 1), ("savkoor", "power_law", False, None, 1),
+ADVANCE_CASES = [# the reference pairing (Savkoor friction, energy_rate wear) on the carcass
+                 ("savkoor", "energy_rate", False, None, 1),
+                 ("savkoor", "power_law", True, None, 1), ("savkoor", "power_law", False, None, 1),
                  ("coulomb", "energy_rate_evolution", True, 0.0, 1),
                  ("huemer", "archard", False, None, 1),
                  # the trailing band advanced together in sub-steps
+                 ("savkoor", "energy_rate", False, None, 8),
                  ("savkoor", "power_law", True, None, 4), ("huemer", "archard", False, None, 3),
                  ("coulomb", "power_law", True, 0.0, 4)]
 
