@@ -1,4 +1,5 @@
-"""The test rig's TyreTable: layout, symmetry, cache reuse and corruption."""
+"""The test rig's TyreTable: layout, mirrored entries against the rig, cache reuse and
+corruption."""
 
 from __future__ import annotations
 
@@ -38,13 +39,43 @@ def test_table_layout_and_units(table):
     assert np.isfinite(table["Fy"].values).all()
 
 
-def test_mirror_symmetry(table):
-    """F(alpha, kappa, gamma) and F(-alpha, kappa, -gamma) mirror: Fy, Mz flip, Fx stays."""
-    fy = table["Fy"].values[:, :, 0, :]
-    fx = table["Fx"].values[:, :, 0, :]
-    # the zero-slip-angle, zero-camber column is simulated, not mirrored: equal to round-off
-    np.testing.assert_allclose(fy, -fy[:, ::-1, ::-1], rtol=1e-12, atol=1e-6 * np.abs(fy).max())
-    np.testing.assert_allclose(fx, fx[:, ::-1, ::-1], rtol=1e-12, atol=1e-6 * np.abs(fx).max())
+MIRROR_GRID = TableGrid(slip_ratio=(-0.05, 0.05), slip_angle_deg=(-3.0, 0.0, 3.0),
+                        fz=(4500.0,), camber_deg=(-2.0, 0.0, 2.0))
+# (slip ratio, slip angle [deg], camber [deg]) of table entries filled by mirroring
+MIRRORED_POINTS = ((0.05, -3.0, -2.0), (-0.05, -3.0, 0.0), (-0.05, 0.0, -2.0),
+                   (-0.05, 3.0, -2.0))
+# of the resultant force (Mz: three times this, relative): the two ways of reaching a point
+# differ by the steady iteration's tolerance (measured up to 6e-4, and 1.2e-3 on Mz); 2 deg of
+# camber with the wrong sign moves Fy by twice the camber thrust, about 300 N (77 N per deg,
+# docs/tyre.md), 7 % of the resultant at zero slip angle
+MIRROR_TOLERANCE = 2e-3
+
+
+def test_mirrored_entries_are_what_the_rig_measures_there(reference_tyre):
+    """The table's negative slip angles at zero camber and its negative cambers are mirror
+    images of simulated points; the rig run directly at a few of them (negative slip angle,
+    slip ratio and camber, from a fresh tyre) gives the same forces. A sign error on one
+    side of the tyre (camber, slip angle, or the left-right layout of the grid) would change
+    them by tens of per cent; the tolerance is the steady states' own convergence."""
+    from parrt.model import TyreModel
+    from parrt.rig import RigCondition, steady_state
+    from parrt.testrig import characterise
+
+    tyre = reference_tyre.replace(circumferential_pitch=0.01, lateral_rows=6)
+    table = characterise(tyre, MIRROR_GRID)
+    model = TyreModel(tyre)
+    for kappa, alpha_deg, camber_deg in MIRRORED_POINTS:
+        entry = table.sel(slip_ratio=kappa, slip_angle=np.radians(alpha_deg), fz=4500.0,
+                          camber=np.radians(camber_deg), method="nearest")
+        direct = steady_state(model, RigCondition(MIRROR_GRID.speed, np.radians(alpha_deg),
+                                                  kappa, np.radians(camber_deg), 4500.0),
+                              tolerance=2e-6)
+        assert direct.converged
+        scale = np.hypot(direct.fx, direct.fy)
+        point = f"kappa {kappa}, alpha {alpha_deg} deg, camber {camber_deg} deg"
+        assert float(entry["Fx"]) == pytest.approx(direct.fx, abs=MIRROR_TOLERANCE * scale), point
+        assert float(entry["Fy"]) == pytest.approx(direct.fy, abs=MIRROR_TOLERANCE * scale), point
+        assert float(entry["Mz"]) == pytest.approx(direct.mz, rel=3 * MIRROR_TOLERANCE), point
 
 
 def test_signs_follow_iso(table):
