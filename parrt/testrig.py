@@ -236,9 +236,10 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
 #: Revision of what the rig measures for given parameters: part of the cache key, raised with
 #: every change of the model or its numerics that moves the table (2: camber reduction factor;
 #: 3: the brush spring at mid-step, two steps per pitch; 4: a sliding tip's inertia by the
-#: trapezoidal rule),
+#: trapezoidal rule; 5: the ring's gyroscopic coupling with the sign of dL/dt = M, which moves
+#: the relaxation lengths),
 #: so that no cached table of an older model is reused.
-TABLE_REVISION = 4
+TABLE_REVISION = 5
 
 
 def cache_directory() -> Path:
@@ -262,10 +263,12 @@ def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
     grid = TableGrid() if grid is None else grid
     worn = ""
     if worn_depth is not None:
-        # to 0.1 um: the profile's own resolution is far coarser
-        rounded = np.round(np.asarray(worn_depth, dtype=float), 7)
+        # to 0.1 um: the profile's own resolution is far coarser. The table is characterised
+        # for the rounded profile, so that a hit returns what a miss computes (a run's table
+        # does not depend on which nearby profile was cached first)
+        worn_depth = np.round(np.asarray(worn_depth, dtype=float), 7)
         # "_wornfull": characterised without the mirror symmetry where the profile breaks it
-        worn = "_wornfull" + hashlib.sha256(rounded.tobytes()).hexdigest()[:12]
+        worn = "_wornfull" + hashlib.sha256(worn_depth.tobytes()).hexdigest()[:12]
     path = cache_directory() / (f"tyre_table_{tyre.digest()}_{grid.digest()}{worn}_"
                                 f"{__version__}_r{TABLE_REVISION}.nc")
     if use_cache:
