@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from scipy.interpolate import PchipInterpolator
+from scipy.optimize import minimize_scalar
 
 from parrt.inputs import InputError
 from parrt.testrig import TableGrid
@@ -94,13 +95,50 @@ def test_table_matches_the_analytic_tyre_between_nodes(tyre):
         assert tyre.forces(0.0, alpha, 4200.0, 0.01)[1] == pytest.approx(exact, rel=0.03)
 
 
-def test_iso_signs_and_realistic_figures(tyre):
-    assert tyre.forces(0.0, 0.05, 4500.0, 0.0)[1] < 0.0  # positive slip angle, negative Fy
-    assert tyre.forces(0.05, 0.0, 4500.0, 0.0)[0] > 0.0  # driving slip, positive Fx
-    assert tyre.forces(0.0, 0.02, 4500.0, 0.0)[2] > 0.0  # aligning moment
-    assert 60e3 < tyre.cornering_stiffness(4500.0) < 80e3
-    assert tyre.peak_lateral(4500.0) / 4500.0 == pytest.approx(1.1, abs=0.05)
-    assert tyre.relaxation(4500.0)[0] == pytest.approx(0.4, abs=0.01)
+def analytic_cornering_stiffness(fz: float) -> float:
+    """-dFy/dalpha at zero slip of the analytic tyre [N/rad], by a central difference far
+    finer than any table spacing."""
+    step = 1e-7
+    return -(st.forces(0.0, step, fz, 0.0)[1] - st.forces(0.0, -step, fz, 0.0)[1]) / (2 * step)
+
+
+def test_derived_figures_are_those_of_the_analytic_tyre(tyre):
+    """What the car reads from the table (cornering stiffness, peak side force, relaxation
+    lengths, forces between the nodes) against the analytic tyre the table samples, computed
+    here from its formulas, not from the table.
+
+    At a node load the slope at zero slip comes from the first slip interval (0.25 deg, where
+    Fy departs from linear by the square of B alpha ~ 0.05: below 1e-3); between load nodes the
+    table is linear in load, so it gives the chord of the nodes' stiffnesses (the analytic
+    stiffness itself is concave in load and 1.2 % above the chord at 4200 N). The relaxation
+    lengths are linear in load, which linear interpolation reproduces exactly."""
+    assert tyre.cornering_stiffness(4500.0) == pytest.approx(
+        analytic_cornering_stiffness(4500.0), rel=1e-3)
+    chord = 0.2 * analytic_cornering_stiffness(3000.0) + 0.8 * analytic_cornering_stiffness(4500.0)
+    assert tyre.cornering_stiffness(4200.0) == pytest.approx(chord, rel=1e-3)
+    # the peak of |Fy| over slip angle at 4500 N: PCHIP does not overshoot the nodes, which lie
+    # 1 deg apart about the analytic peak
+    peak = minimize_scalar(lambda alpha: st.forces(0.0, alpha, 4500.0, 0.0)[1],
+                           bounds=(0.0, np.radians(12.0)), method="bounded",
+                           options={"xatol": 1e-10})
+    assert tyre.peak_lateral(4500.0) == pytest.approx(-peak.fun, rel=1e-3)
+    for fz in (2200.0, 5200.0, 7100.0):
+        lateral, longitudinal = st.relaxation_lengths(fz)
+        assert tyre.relaxation(fz) == pytest.approx((lateral, longitudinal), rel=1e-12)
+    # off the slip grids, at a node load and camber: Fx, Fy, Mz (signs included) to the cubic's
+    # accuracy
+    for kappa, alpha in ((0.013, -0.031), (-0.07, 0.011), (0.0, 0.123), (0.22, -0.004)):
+        table = tyre.forces(kappa, alpha, 4500.0, 0.0)
+        exact = [float(f) for f in st.forces(kappa, alpha, 4500.0, 0.0)]
+        assert table[:2] == pytest.approx(exact[:2], abs=OFF_GRID_FORCE * 4500.0)
+        assert table[2] == pytest.approx(exact[2], abs=OFF_GRID_MOMENT * 4500.0)
+
+
+# interpolation error allowed off the slip grids, per N of load: forces [-] and Mz [m]; about
+# three times the largest found at these points (5e-4 and 3e-6), far below what a node read
+# from the wrong place or a flipped axis would give
+OFF_GRID_FORCE = 1.5e-3
+OFF_GRID_MOMENT = 1e-5
 
 
 def test_slip_and_camber_are_clamped_at_the_grid_edges(tyre):
