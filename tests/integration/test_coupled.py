@@ -86,6 +86,25 @@ def test_coupled_and_two_stage_runs_agree(runs):
         assert mass["LF"] > mass["RF"] and mass["LR"] > mass["RR"]
 
 
+# coupled / two-stage per wheel as documented (docs/vehicle.md, coupled mode: the test), with
+# the tolerance a regression would cross: mass ratio, RMS Fx and Fy ratios of the brush tyres
+DOCUMENTED_AGREEMENT = {"LF": (0.971, 0.997, 0.990), "RF": (1.022, 0.998, 1.011),
+                        "LR": (0.969, 0.997, 0.989), "RR": (1.057, 0.999, 1.020)}
+MASS_TOLERANCE = 0.015
+FORCE_TOLERANCE = 0.004
+
+
+def test_coupled_and_two_stage_runs_agree_as_documented(runs):
+    """The agreement itself, pinned: a change of either route moves these ratios well before
+    it reaches the acceptance limits above."""
+    figures = agreement(*runs, WHEELS)
+    for wheel, (mass, rms_fx, rms_fy) in DOCUMENTED_AGREEMENT.items():
+        f = figures[wheel]
+        assert f["mass"] == pytest.approx(mass, abs=MASS_TOLERANCE), (wheel, f)
+        assert f["rms_fx"] == pytest.approx(rms_fx, abs=FORCE_TOLERANCE), (wheel, f)
+        assert f["rms_fy"] == pytest.approx(rms_fy, abs=FORCE_TOLERANCE), (wheel, f)
+
+
 def test_the_car_drives_on_the_brush_tyres(runs, drive_files):
     """The vehicle's recorded tyre forces are the brush tyres' (sampled at the end of each
     step, against their means over the chunks); in the steady curve they balance the car,
