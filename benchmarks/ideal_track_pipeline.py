@@ -19,8 +19,9 @@ Run:
 minutes: the start from rest, S1 and most of S2, up to 90 km/h and 1.6 m/s^2; the whole lap
 with the stop and hold is ``--duration 0``, 76 s simulated, about 18 minutes at the reference
 grid). The hard curves S4 and S8, where most of the wear is, come after 30 s; over the whole
-lap the two modes' masses agree within 4.8 % and RMS forces within 3.8 %
-(``docs/vehicle.md``, coupled mode; ``--table`` takes another table). ``--grid coarse`` is a
+lap the two modes' masses agree within 8.2 % (coupled / two-stage LF 1.082, RF 0.952, LR 1.080,
+RR 0.955) and RMS forces within 3.9 % (``docs/vehicle.md``, coupled mode; ``--table`` takes
+another table). ``--grid coarse`` is a
 10 mm x 6 brush grid (the table stays the reference tyre's). The tyre table is the test rig's,
 cached (characterised the first time, a few minutes).
 """
