@@ -286,7 +286,8 @@ def test_refreshed_tables_drive_the_car_anew_on_each_wheels_worn_tyre(tmp_path, 
     assert len(worn_tables) == 4 and new_tables == 1 and characterised[0] is None
     for job, depth in zip(worn_jobs, worn_tables, strict=True):
         assert depth.size == rig_y.size and np.max(job[5]) > 1e-5
-        np.testing.assert_allclose(depth, np.interp(rig_y, run_y, job[5]), rtol=1e-12)
+        # the table is characterised for the profile of its cache key, rounded to 0.1 um
+        np.testing.assert_array_equal(depth, np.round(np.interp(rig_y, run_y, job[5]), 7))
     for first, again in zip(replayed[:2], worn_jobs[:2], strict=True):
         turning = np.abs(first[1].slip_angle) > 0.5 * np.abs(first[1].slip_angle).max()
         ratio = np.mean(np.abs(again[1].slip_angle[turning])) / np.mean(

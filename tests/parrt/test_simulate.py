@@ -26,6 +26,11 @@ def steady(model):
     return steady_state(model, RigCondition(20.0, ALPHA, 0.02, 0.0, 4500.0))
 
 
+# s: long enough for the force tracking's overshoot (period about 0.2 s) to have died out in
+# the last 80 ms the settling tests average over
+SETTLING = 0.4
+
+
 def constant_history(n=31, duration=0.3, **changes):
     t = np.linspace(0.0, duration, n)
     values = dict(speed=20.0 * math.cos(ALPHA), slip_angle=ALPHA, slip_ratio=0.0, camber=0.0,
@@ -37,7 +42,7 @@ def constant_history(n=31, duration=0.3, **changes):
 
 def test_constant_history_settles_on_the_steady_state_and_tracks_fx(model, steady):
     """The history asks zero slip ratio but the force of 2 % slip: tracking supplies the slip."""
-    t, arrays = constant_history()
+    t, arrays = constant_history(n=41, duration=SETTLING)
     history = HubHistory(t, **arrays, fx=np.full(t.size, steady.fx),
                          fy=np.full(t.size, steady.fy))
     run, _ = simulate_history(model, history)
@@ -50,7 +55,8 @@ def test_constant_history_settles_on_the_steady_state_and_tracks_fx(model, stead
 def test_tracking_supplies_the_slip_angle_the_lateral_force_needs(model, steady):
     """The history asks 1.6 deg where the tyre needs 2 deg for its Fy (a table that lies over the
     tyre): the tracking adds the missing slip angle, and without it Fy falls short."""
-    t, arrays = constant_history(slip_angle=math.radians(1.6), slip_ratio=0.02)
+    t, arrays = constant_history(n=41, duration=SETTLING, slip_angle=math.radians(1.6),
+                                 slip_ratio=0.02)
     history = HubHistory(t, **arrays, fx=np.full(t.size, steady.fx),
                          fy=np.full(t.size, steady.fy))
     late = slice(-40, None)
