@@ -237,9 +237,10 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
 #: Revision of what the rig measures for given parameters: part of the cache key, raised with
 #: every change of the model or its numerics that moves the table (2: camber reduction factor;
 #: 3: the brush spring at mid-step, two steps per pitch; 4: a sliding tip's inertia by the
-#: trapezoidal rule),
+#: trapezoidal rule; 5: the ring's gyroscopic coupling with the sign of dL/dt = M, which moves
+#: the relaxation lengths),
 #: so that no cached table of an older model is reused.
-TABLE_REVISION = 4
+TABLE_REVISION = 5
 
 
 def cache_directory() -> Path:
@@ -274,6 +275,11 @@ def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
         The table, and whether it came from the cache.
     """
     grid = TableGrid() if grid is None else grid
+    if worn_depth is not None:
+        # to 0.1 um: the profile's own resolution is far coarser. The table is characterised
+        # for the rounded profile, so that a hit returns what a miss computes (a run's table
+        # does not depend on which nearby profile was cached first)
+        worn_depth = np.round(np.asarray(worn_depth, dtype=float), 7)
     path = cached_table_path(tyre, grid, worn_depth)
     if use_cache:
         table = read_verified(path)
