@@ -39,7 +39,7 @@ def sweep_outputs(sweep, combined, out: Path) -> dict:
 
     write_netcdf(combined, out / "sweep.nc")
     paper = paper_table()
-    summary: dict = {"tables": {}, "images": {}}
+    summary: dict = {"tables": {}, "images": {}, "files": []}
     for mode in sweep.modes:
         changes = oat_changes(combined, mode)
         if changes.empty:
@@ -48,6 +48,7 @@ def sweep_outputs(sweep, combined, out: Path) -> dict:
         columns = [c for c in ("wear_change_minus25_pct", "wear_change_plus25_pct")
                    if c in changes] + [c for c in changes if c.startswith("wear_change_x")]
         _csv(changes[columns], out / name)
+        summary["files"].append(name)
         rho, n = rank_agreement(changes, paper)
         summary["tables"][mode] = (side_by_side(changes, paper), rho, n)
         png = tornado(changes, paper, out / f"tornado_{mode}.png",
@@ -66,6 +67,7 @@ def sweep_outputs(sweep, combined, out: Path) -> dict:
         indices = morris_indices(combined, morris_problem(sweep.targets),
                                  sweep.morris["trajectories"], sweep.morris["levels"])
         _csv(indices, out / "morris.csv")
+        summary["files"].append("morris.csv")
         summary["morris"] = indices
         summary["images"]["Morris screening"] = morris_plot(indices, out / "morris.png")
     _report(sweep, combined, summary, out / "report.html")
@@ -156,5 +158,6 @@ def sweep_command(
         top, median, at = summary["mode_gap"]
         typer.echo(f"redrive and fixed hubs differ by up to {top:.1f} percentage points ({at}), "
                    f"median {median:.2f}")
+    tables = ", ".join(str(output / name) for name in summary["files"])
     typer.echo(f"ran on {where}; {len(cases)} cases, {len(failed)} failed; wrote "
-               f"{output / 'sweep.nc'}, {output / 'sensitivity.csv'} and {output / 'report.html'}")
+               f"{output / 'sweep.nc'}, {tables} and {output / 'report.html'}")

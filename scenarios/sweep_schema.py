@@ -98,7 +98,7 @@ def _target(path: str, files: Mapping[str, Any], *, file: Path, line: int | None
         raise InputError(f"unknown parameter path {path!r}", file=file, key="sweep.parameters",
                          line=line, expected="a Table 1 symbol or tyre.<group>.<name> / "
                          "vehicle.<group>.<name> (docs/parameters.md)",
-                         suggestions=closest(path, options))
+                         suggestions=closest(path, [*tyre_parameters, *options]))
     kind, section, name = parts
     declared = tyre_parameters[name] if kind == "tyre" else next(
         p for p in VEHICLE_GROUPS[section] if p.name == name)
