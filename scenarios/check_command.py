@@ -12,6 +12,7 @@ from typing import Any
 
 import typer
 
+from parrt.inputs import load_yaml
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers
 
@@ -64,8 +65,6 @@ def _drive_plan(drive: dict[str, Any]) -> tuple[str, float, float]:
 
 def check_file(file: Path, workers: int) -> list[tuple[str, float]]:
     """Validate ``file`` and every file it reaches; ``(what would run, seconds)`` lines."""
-    from parrt.inputs import load_yaml
-
     kind = _kind(load_yaml(file))
     if kind == "track":
         from tracks import load_track
@@ -88,6 +87,25 @@ def check_file(file: Path, workers: int) -> list[tuple[str, float]]:
         text, seconds, _ = _drive_plan(drive)
         return [*lines, (text, seconds)]
     return _run_plan(file, workers)
+
+
+def _sweep_plan(file: Path, lap: float, scale: float, wheels: int, workers: int
+                ) -> tuple[str, float]:
+    """The cases of a sweep and their cost: each redrive case characterises its tyre, drives
+    the car and runs the brush tyres on one core; a fixed_hubs case only the brush tyres."""
+    from scenarios.sweep_schema import load_sweep
+
+    sweep = load_sweep(file)
+    brush = lap * scale * wheels / BRUSH_REAL_TIME_FACTOR
+    redrive = RIG_CORE_SECONDS * scale + lap / VEHICLE_REAL_TIME_FACTOR + brush
+    counts = {mode: sum(c.mode == mode for c in sweep.cases) for mode in ("redrive",
+                                                                          "fixed_hubs")}
+    core_seconds = counts["redrive"] * redrive + counts["fixed_hubs"] * brush
+    parts = ", ".join(f"{n} {mode}" for mode, n in counts.items() if n)
+    return (f"sweep of {len(sweep.targets)} parameters at factors "
+            f"{', '.join(f'{f:g}' for f in sweep.factors)}: {len(sweep.cases)} cases ({parts}), "
+            f"about {redrive / 60:.1f} core-minutes per redrive case"), \
+        core_seconds / max(1, workers)
 
 
 def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
@@ -124,6 +142,8 @@ def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
     else:
         brush = laps * lap * scale * len(wheels) / BRUSH_REAL_TIME_FACTOR / max(
             1, min(workers, len(wheels)))
+    if "sweep" in load_yaml(file):
+        return [*lines[:-1], _sweep_plan(file, lap, scale, len(wheels), workers)]
     what = (f"brush tyre {tyre.name} ({grid.n_theta} x {grid.y_centres.size} brushes) on "
             f"{', '.join(wheels)}, {scenario['coupling']}")
     if scenario["mileage"] is not None:
