@@ -18,6 +18,19 @@ from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers, interactive
 
 
+#: Column headings of the side-by-side table for a reader.
+DISPLAY = {"wear_change_minus25_pct": "ours, -25 %", "wear_change_plus25_pct": "ours, +25 %",
+           "paper_wear_change_minus25_pct": "seed 002, -25 %",
+           "paper_wear_change_plus25_pct": "seed 002, +25 %"}
+
+
+def _rank_text(rho: float, n: int) -> str:
+    if n < 3:
+        return (f"Spearman rank correlation of |effect| with seed 002: needs 3 parameters that "
+                f"both tables hold, {n} here")
+    return f"Spearman rank correlation of |effect| with seed 002 over {n} parameters: {rho:.2f}"
+
+
 def _csv(table, path: Path) -> Path:
     with atomic_output(path) as temporary:
         table.to_csv(temporary, float_format="%.3f")
@@ -84,9 +97,10 @@ def _report(sweep, combined, summary: dict, path: Path) -> Path:
                      "</p>")
     for mode, (table, rho, n) in summary["tables"].items():
         parts.append(f"<h2>{html.escape(mode)}: change of the front tyres' wear [%], ours and "
-                     f"seed 002's Tables 3-4</h2><p>Spearman rank correlation of |effect| over "
-                     f"{n} parameters: {rho:.2f}</p>")
-        parts.append(table.to_html(float_format=lambda v: f"{v:+.1f}", na_rep="n.a."))
+                     f"seed 002's Tables 3-4</h2><p>{html.escape(_rank_text(rho, n))}</p>")
+        shown = table.rename(columns=DISPLAY)
+        shown.index.name = None
+        parts.append(shown.to_html(float_format=lambda v: f"{v:+.1f}", na_rep="n.a."))
     if "mode_gap" in summary:
         top, median, where = summary["mode_gap"]
         parts.append(f"<p>Redrive against fixed hubs: the changes differ by up to {top:.1f} "
@@ -152,8 +166,7 @@ def sweep_command(
             view.add_row(escape(str(symbol)), *(f"{row[c]:+.1f}" if row[c] == row[c] else "n.a."
                                                  for c in table.columns[:4]))
         console.print(view)
-        typer.echo(f"Spearman rank correlation of |effect| with seed 002 over {n} parameters: "
-                   f"{rho:.2f}")
+        typer.echo(_rank_text(rho, n))
     if "mode_gap" in summary:
         top, median, at = summary["mode_gap"]
         typer.echo(f"redrive and fixed hubs differ by up to {top:.1f} percentage points ({at}), "
