@@ -17,7 +17,6 @@ from parrt.files import atomic_output, check_output_directory
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers, interactive
 
-
 #: Column headings of the side-by-side table for a reader.
 DISPLAY = {"wear_change_minus25_pct": "ours, -25 %", "wear_change_plus25_pct": "ours, +25 %",
            "paper_wear_change_minus25_pct": "seed 002, -25 %",
