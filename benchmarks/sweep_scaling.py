@@ -30,7 +30,7 @@ sys.path.insert(0, str(ROOT))
 TRACK = """name: sweep benchmark track
 transition_length: 10.0
 sections:
-  - {label: A, kind: straight, length: 30, initial_speed: "0 km/h", final_speed: "50 km/h"}
+  - {label: A, kind: straight, length: 45, initial_speed: "0 km/h", final_speed: "50 km/h"}
   - {label: B, kind: curve, length: 60, initial_speed: "50 km/h", final_speed: "50 km/h",
      radius: 60, direction: left}
   - {label: C, kind: straight, length: 25, initial_speed: "50 km/h", final_speed: "0 km/h"}
