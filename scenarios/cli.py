@@ -31,7 +31,7 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _commands(show_version: bool = typer.Option(
-        False, "--version", callback=_version, is_eager=True,
+        False, "--version", callback=_version, is_eager=True, metavar="",
         help="print the version and exit")) -> None:
     """parrt: rigid-ring brush tyre model for tyre wear prediction."""
 

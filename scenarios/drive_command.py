@@ -180,9 +180,9 @@ def run_drive(pieces: dict[str, Any], *, strict: bool = False,
 @app.command("drive")
 def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
           output: Path = typer.Option(..., "-o", "--output", help="directory for the results"),
-          strict: bool = typer.Option(False, "--strict",
+          strict: bool = typer.Option(False, "--strict", metavar="",
                                       help="a section the car cannot follow is an error"),
-          plots: bool = typer.Option(True, "--plots/--no-plots", help="draw the plots"),
+          plots: bool = typer.Option(True, "--plots/--no-plots", metavar="", help="draw the plots"),
           workers: int = typer.Option(default_workers(), "--workers", min=1,
                                       help=WORKERS_HELP + ", for the tyre table"),
           ) -> None:

@@ -66,9 +66,11 @@ def parse_loads(text: str) -> tuple[float, ...]:
 def testrig(
     tyre_file: Path = typer.Argument(..., help="tyre parameter YAML file"),
     output: Path = typer.Option(..., "-o", "--output", help="directory for the results"),
-    quick: bool = typer.Option(False, help="coarse grid (3 loads, camber 0) for a first look"),
+    quick: bool = typer.Option(False, metavar="",
+                               help="coarse grid (3 loads, camber 0) for a first look"),
     workers: int = typer.Option(default_workers(), min=1, help=WORKERS_HELP + ", over the loads"),
-    cache: bool = typer.Option(True, help="reuse a verified cached table of the same tyre"),
+    cache: bool = typer.Option(True, metavar="",
+                               help="reuse a verified cached table of the same tyre"),
     loads: str = typer.Option("", help="comma-separated vertical loads [N] instead of the "
                                        "grid's"),
 ) -> None:
