@@ -12,6 +12,9 @@ changed. Executors: local processes (:func:`parrt.processes.worker_pool`), or a 
 
 from __future__ import annotations
 
+import contextlib
+import io
+import sys
 import tempfile
 import time
 from collections.abc import Callable
@@ -59,7 +62,12 @@ def run_case(files: dict[str, str]) -> dict[str, Any]:
             if done >= total:
                 marks[name] = time.perf_counter()
 
-        results, _ = run_scenario(Path(folder) / "run.yaml", None, workers=1, progress=stage)
+        # the car's warnings (sections it cannot drive as asked) are the same for every case:
+        # kept with the outcome and reported once, not printed by every worker
+        heard = io.StringIO()
+        with contextlib.redirect_stderr(heard):
+            results, _ = run_scenario(Path(folder) / "run.yaml", None, workers=1,
+                                      progress=stage)
         end = time.perf_counter()
     summary = {} if table is None else table_summary(
         table, TyreModel(car_tyre).vertical_stiffness())
@@ -71,6 +79,7 @@ def run_case(files: dict[str, str]) -> dict[str, Any]:
         "section_mass": results["mass_loss"].values,
         "table_s": marks["table"] - start, "drive_s": drive_end - marks["table"],
         "brush_s": end - drive_end,
+        "warnings": [line for line in heard.getvalue().splitlines() if line.strip()],
     }
     for variable, name, _ in CHANNELS:
         values = np.abs(results[variable].values)
@@ -168,6 +177,7 @@ def run_sweep(sweep: Sweep, out: Path, *, workers: int = 1, scheduler: str | Non
     digests = {cid: case_digest(f) for cid, f in files.items()}
     done: dict[str, xr.Dataset] = {}
     failed: dict[str, str] = {}
+    warnings: set[str] = set()
     todo = []
     for case in sweep.cases:
         stored = finished_case(folder, case, digests[case.case_id])
@@ -202,6 +212,7 @@ def run_sweep(sweep: Sweep, out: Path, *, workers: int = 1, scheduler: str | Non
                         (folder / f"{case.case_id}.error.txt").write_text(
                             failed[case.case_id] + "\n", encoding="utf-8")
                         continue
+                    warnings.update(outcome.get("warnings", ()))
                     data = case_dataset(case, outcome, digests[case.case_id])
                     write_netcdf(data, folder / f"{case.case_id}.nc")
                     (folder / f"{case.case_id}.error.txt").unlink(missing_ok=True)
@@ -213,6 +224,8 @@ def run_sweep(sweep: Sweep, out: Path, *, workers: int = 1, scheduler: str | Non
         failed[case.case_id] = "its worker process died (retried)"
     if progress:
         progress(len(done), 0, len(failed), total)
+    for line in sorted(warnings):
+        print(line, file=sys.stderr)
     return [done[c.case_id] for c in sweep.cases if c.case_id in done], failed, name
 
 
