@@ -38,6 +38,13 @@ TABLE_FIGURES = (("cornering_stiffness_N_per_rad", "cornering_stiffness", "N rad
                  ("longitudinal_relaxation_length_m", "longitudinal_relaxation_length", "m"))
 
 
+def drives_on_table(files: dict[str, str]) -> bool:
+    """Whether a case's car drives on a given tyre table rather than its tyre's own."""
+    from ruamel.yaml import YAML
+
+    return "tyre_table" in YAML(typ="safe").load(files["drive.yaml"])
+
+
 def run_case(files: dict[str, str]) -> dict[str, Any]:
     """Run one case from its files (:func:`scenarios.sweep_schema.case_files`); what the
     sweep keeps of it, with the time of its stages [s]."""
@@ -54,8 +61,7 @@ def run_case(files: dict[str, str]) -> dict[str, Any]:
         start = time.perf_counter()
         car_tyre = load_tyre(Path(folder) / "tyre.yaml")
         # a car on a given table (a fixed_hubs sweep) has no test rig stage
-        table = None if "tyre_table" in files["drive.yaml"] else cached_table(
-            car_tyre, workers=1)[0]
+        table = None if drives_on_table(files) else cached_table(car_tyre, workers=1)[0]
         marks["table"] = time.perf_counter()
 
         def stage(name: str, done: int, total: int) -> None:

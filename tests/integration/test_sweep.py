@@ -67,6 +67,28 @@ def test_bad_sweeps_name_file_key_and_line_before_any_case(tmp_path, capsys, old
     assert not (tmp_path / "out").exists()
 
 
+def test_a_redrive_case_characterises_its_own_tyre_and_drives_on_it(tmp_path):
+    from scenarios.sweep_run import drives_on_table
+    from scenarios.sweep_schema import case_files
+
+    # the default drive scenario, whose comments mention `tyre_table:`, with a tyre file
+    file = ROOT / "scenarios" / "ideal_track_sweep.yaml"
+    sweep = load_sweep(file)
+    case = next(c for c in sweep.cases if c.case_id == "E_prime.x0.75.redrive")
+    files = case_files(sweep, case)
+    assert not drives_on_table(files)
+    from ruamel.yaml import YAML
+
+    car_tyre = YAML(typ="safe").load(files["tyre.yaml"])
+    assert car_tyre["compound"]["E_prime"] == pytest.approx(0.75 * 2.55e6)
+    fixed = case_files(sweep, next(c for c in sweep.cases
+                                   if c.case_id == "E_prime.x0.75.fixed_hubs"))
+    assert YAML(typ="safe").load(fixed["tyre.yaml"])["compound"]["E_prime"] == 2.55e6
+    assert YAML(typ="safe").load(fixed["brush_tyre.yaml"])["compound"]["E_prime"] == \
+        pytest.approx(0.75 * 2.55e6)
+    assert drives_on_table(case_files(load_sweep(scenario(tmp_path)), case))
+
+
 def test_cases_are_the_nominal_and_each_parameter_at_each_factor(tmp_path):
     sweep = load_sweep(scenario(tmp_path))
     ids = [case.case_id for case in sweep.cases]
