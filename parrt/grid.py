@@ -138,3 +138,34 @@ def build_grid(tyre: TyreParameters, *, pitch: float | None = None, rows: int | 
         area, height, values["block_length"])
     return BrushGrid(n_theta, edges, centres, widths, pitch, area, width, mass, stiffness,
                      damping)
+
+
+def coupling_ratios(tyre: TyreParameters, grid: BrushGrid) -> np.ndarray:
+    """Neighbour spring stiffness around and across, as fractions of a brush's own [-].
+
+    The springs stand for the tread rubber between neighbouring elements, which a grid divides
+    into elements of its own size: a spring to the neighbour around passes its force through a
+    section of the element's width over the pitch, so it scales as width / pitch, while the
+    element's shear stiffness scales as its area, width x pitch. Their ratio therefore goes
+    as one over the pitch squared around, and as one over the row width squared across.
+    ``neighbour_coupling`` is that ratio on the grid of ``coupling_pitch`` and
+    ``coupling_rows``; on a grid of pitch ``p`` and ``n`` rows the ratios are
+
+        around = neighbour_coupling (p_ref / p)**2,  across = neighbour_coupling (n / n_ref)**2,
+
+    with both pitches taken as the circumference divides them into whole brushes, so that the
+    tyre's own grid keeps exactly ``neighbour_coupling``. A fixed ratio instead would weaken
+    the tread's coupling as the grid is refined, and the refined grid would tend to independent
+    brushes (docs/tyre.md, Small slip).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``[around, across]``, as :func:`parrt.kernels.advance_tyre` takes them.
+    """
+    values = tyre.values
+    circumference = 2.0 * np.pi * values["unloaded_radius"]
+    reference_pitch = circumference / max(int(round(circumference / values["coupling_pitch"])), 8)
+    coupling = values["neighbour_coupling"]
+    return np.array([coupling * (reference_pitch / grid.pitch) ** 2,
+                     coupling * (grid.n_y / values["coupling_rows"]) ** 2])

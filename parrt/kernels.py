@@ -727,8 +727,10 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     mass, stiffness, damping, area, width : float64[n_y]
         Per-row brush modal mass [kg], shear stiffness [N/m], damping [N s/m], rubber area [m2]
         and rubber width [m].
-    coupling : float
-        Neighbour stiffness as a fraction of the brush stiffness [-].
+    coupling : float64[2]
+        Stiffness of the spring to each neighbour around (index 0) and to each neighbour
+        across (index 1), as fractions of the brush's own shear stiffness [-]
+        (:func:`parrt.grid.coupling_ratios`).
     slip_x, slip_y : float
         Velocity of the belt material at the contact centre over the road [m/s].
     yaw_rate : float
@@ -754,7 +756,7 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     """
     slide_index, slide, solve_work, pending = layer_work(theta_index.shape[0],
                                                          kinematics.shape[1])
-    if coupling > 0.0:
+    if coupling[0] > 0.0 or coupling[1] > 0.0:
         mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position, slip_x,
                             slip_y, yaw_rate, rolling_speed, dt, trail_edge,
                             np.empty(theta_index.shape[0]))
@@ -793,21 +795,23 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
     deflections are those in ``old`` (:func:`neighbour_prediction`, by the caller)."""
     n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
-    coupled = coupling > 0.0
+    coupled = coupling[0] > 0.0 or coupling[1] > 0.0
     # per-row constants: the neighbour springs (two around, one per row beside) and the
     # implicit update of a whole step
-    k_n_row = np.empty(n_y)
+    k_around_row = np.empty(n_y)
+    k_across_row = np.empty(n_y)
     k_total_row = np.empty(n_y)
     m_h_row = np.empty(n_y)
     viscous_row = np.empty(n_y)
     covered_row = np.empty(n_y)
     for j in range(n_y):
         k = stiffness[j]
-        k_n_row[j] = coupling * k
+        k_around_row[j] = coupling[0] * k
+        k_across_row[j] = coupling[1] * k
         k_total_row[j] = k
         if coupled:
-            n_neighbours = 2 + (1 if j > 0 else 0) + (1 if j < n_y - 1 else 0)
-            k_total_row[j] = k + n_neighbours * k_n_row[j]
+            n_across = (1 if j > 0 else 0) + (1 if j < n_y - 1 else 0)
+            k_total_row[j] = k + 2 * k_around_row[j] + n_across * k_across_row[j]
         m_h_row[j] = mass[j] / dt
         viscous_row[j] = 0.5 * k_total_row[j] * dt + damping[j]
         covered_row[j] = 0.0
@@ -860,10 +864,13 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                          or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
             n_sub = EDGE_SUBSTEPS if near_edge else 1
             h_sub = dt / n_sub
-            k_n = k_n_row[j]
+            k_around = k_around_row[j]
+            k_across = k_across_row[j]
             k_total = k_total_row[j]
-            sum_x = 0.0
-            sum_y = 0.0
+            around_x = 0.0
+            around_y = 0.0
+            across_x = 0.0
+            across_y = 0.0
             have_neighbours = False
             for sub in range(n_sub):
                 # the brush moves through the patch at the rolling speed within the step
@@ -893,17 +900,17 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                     # is consecutive around the belt, so its neighbours around are w -/+ 1
                     have_neighbours = True
                     if j > 0:
-                        sum_x += old[w, j - 1, 0]
-                        sum_y += old[w, j - 1, 1]
+                        across_x += old[w, j - 1, 0]
+                        across_y += old[w, j - 1, 1]
                     if j < n_y - 1:
-                        sum_x += old[w, j + 1, 0]
-                        sum_y += old[w, j + 1, 1]
+                        across_x += old[w, j + 1, 0]
+                        across_y += old[w, j + 1, 1]
                     if w > 0:
-                        sum_x += old[w - 1, j, 0]
-                        sum_y += old[w - 1, j, 1]
+                        around_x += old[w - 1, j, 0]
+                        around_y += old[w - 1, j, 1]
                     if w < n_w - 1:
-                        sum_x += old[w + 1, j, 0]
-                        sum_y += old[w + 1, j, 1]
+                        around_x += old[w + 1, j, 0]
+                        around_y += old[w + 1, j, 1]
                 normal_force = nominal * area[j] / land_ratio
                 base_y = slip_y + yaw_rate * x
                 flag = flags[i, j]
@@ -940,8 +947,10 @@ def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_positio
                     m_h = mass[j] / h
                     viscous = 0.5 * k_total * h + damping[j]
                 admittance = m_h + viscous
-                drive_x = m_h * v_x - k_total * u_x + k_n * sum_x + viscous * base_x
-                drive_y = m_h * v_y - k_total * u_y + k_n * sum_y + viscous * base_y
+                drive_x = (m_h * v_x - k_total * u_x + k_around * around_x
+                           + k_across * across_x + viscous * base_x)
+                drive_y = (m_h * v_y - k_total * u_y + k_around * around_y
+                           + k_across * across_y + viscous * base_y)
                 # stick test on squares: the root (and its latency before the branch) only
                 # for the sliding brushes
                 drive2 = drive_x * drive_x + drive_y * drive_y
@@ -1318,7 +1327,7 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
     band_totals = np.zeros(N_TOTALS)
     totals = np.zeros(N_TOTALS)
     force = np.zeros(N_STRUCTURE)
-    banded = coupling > 0.0 and band_substeps > 1
+    banded = (coupling[0] > 0.0 or coupling[1] > 0.0) and band_substeps > 1
     slide_index, slide, solve_work, pending = layer_work(n_w, n_y)
     for step in range(n_steps):
         ring_spin = hub_spin + (0.0 if rigid else velocity[RING_TORSION])
@@ -1359,7 +1368,7 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
                       rho, land_ratio, old, old_rest, x_sub, x_mid, band_totals, totals,
                       slide_index, slide, solve_work, pending)
         else:
-            if coupling > 0.0:
+            if coupling[0] > 0.0 or coupling[1] > 0.0:
                 mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position,
                                     slip_x, slip_y, yaw_rate, rolling_speed, dt, trail_edge,
                                     x_mid)

@@ -14,7 +14,7 @@ import numpy as np
 from parrt import kernels
 from parrt.footprint import FOOTPRINT_MODELS, Footprint, Foundation, roll_stiffness, solve_footprint
 from parrt.friction import FRICTION_LAWS
-from parrt.grid import BrushGrid, build_grid
+from parrt.grid import BrushGrid, build_grid, coupling_ratios
 from parrt.inputs import InputError
 from parrt.kernels import N_KINEMATICS, N_STRUCTURE, OUT, UX, UY, VX, VY
 from parrt.parameters import TyreParameters
@@ -125,6 +125,7 @@ class TyreModel:
         n_rows = int(tyre.values["lateral_rows"] if rows is None else rows)
         self.worn_depth = check_worn_depth(worn_depth, n_rows, tyre.values["tread_depth"])
         self.grid = build_grid(tyre, pitch=pitch, rows=rows, worn_depth=self.worn_depth)
+        self.coupling = coupling_ratios(tyre, self.grid)
         friction = FRICTION_LAWS.get(tyre.friction.name)
         wear = WEAR_LAWS.get(tyre.wear.name)
         self.friction_code = friction.code

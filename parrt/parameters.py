@@ -159,8 +159,16 @@ _DECLARED: list[Parameter] = [
        "circumferential length of a tread block, for the block bending compliance",
        "tread pattern"),
     _p("geometry", "neighbour_coupling", "1", 0.0, 2.0,
-       "stiffness coupling a brush to each neighbour, as a fraction of its own shear stiffness",
+       "stiffness coupling a brush to each neighbour, as a fraction of its own shear stiffness, "
+       "on the grid of coupling_pitch and coupling_rows (on another it scales with the square "
+       "of the pitch ratio around and of the row-count ratio across: parrt.grid.coupling_ratios)",
        "undertread shear between tread blocks"),
+    _p("geometry", "coupling_pitch", "m", 5e-4, 0.05,
+       "circumferential pitch of the grid on which neighbour_coupling is given",
+       "the grid neighbour_coupling was set on (docs/tyre.md, Brush grid)"),
+    _p("geometry", "coupling_rows", "1", 1, 200,
+       "lateral rows of the grid on which neighbour_coupling is given",
+       "the grid neighbour_coupling was set on (docs/tyre.md, Brush grid)"),
     # --- operating condition that belongs to the tyre file
     _p("operating", "inflation_pressure", "Pa", 5e4, 6e5, "cold inflation pressure",
        "vehicle placard"),
@@ -185,7 +193,7 @@ _DECLARED: list[Parameter] = [
 PARAMETERS: dict[str, Parameter] = {p.name: p for p in _DECLARED}
 GROUPS: tuple[str, ...] = ("structure", "compound", "geometry", "operating", "grid")
 LAW_SECTIONS: tuple[str, ...] = ("friction", "wear", "footprint")
-INTEGER_PARAMETERS = frozenset({"lateral_rows", "trailing_substeps"})
+INTEGER_PARAMETERS = frozenset({"lateral_rows", "trailing_substeps", "coupling_rows"})
 
 
 @dataclass(frozen=True)

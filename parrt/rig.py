@@ -258,7 +258,7 @@ def advance_brushes(kernel, model: TyreModel, state: TyreState, footprint: Footp
         edge_band(model, spin * radius * dt), int(values["trailing_substeps"]),
         trailing_band(model, radius), grid.mass, grid.stiffness, grid.damping,
         grid.area * (radius / values["unloaded_radius"]), grid.width,
-        values["neighbour_coupling"], model.friction_code, model.friction_params,
+        model.coupling, model.friction_code, model.friction_params,
         model.friction_table, model.wear_code, model.wear_params, model.rho,
         values["land_ratio"], -footprint.x0, radius, hub_vx, hub_vy, spin,
         model.camber_yaw_rate(spin, tilt), rigid, state.displacement, state.velocity,

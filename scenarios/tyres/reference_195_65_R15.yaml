@@ -55,7 +55,9 @@ geometry:
   tread_depth: 0.008       # m; new passenger tread
   land_ratio: 0.70         # rubber share of a summer/all-season pattern (30 % void)
   block_length: 0.025      # m; circumferential block pitch of a passenger pattern
-  neighbour_coupling: 0.05 # undertread shear between neighbouring elements, 5 % of the element shear stiffness
+  neighbour_coupling: 0.05 # undertread shear between neighbouring elements, 5 % of the element shear stiffness on the grid below
+  coupling_pitch: 0.005    # m; the grid neighbour_coupling is given on (a finer grid couples its smaller elements more strongly)
+  coupling_rows: 20
 
 operating:
   inflation_pressure: 2.2e5  # Pa; placard pressure of a loaded saloon

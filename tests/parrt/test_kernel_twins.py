@@ -475,7 +475,8 @@ class WindowCase:
     friction limit.
     """
 
-    def __init__(self, model: TyreModel, rng: np.random.Generator, coupling: float):
+    def __init__(self, model: TyreModel, rng: np.random.Generator,
+                 coupling: tuple[float, float]):
         self.model = model
         self.rng = rng
         grid = model.grid
@@ -485,7 +486,7 @@ class WindowCase:
         self.rolling = SPEED * rng.uniform(0.9, 1.1)
         self.dt = self.radius * self.pitch_angle / (2.0 * self.rolling)
         self.rotation = rng.uniform(0.0, 2.0 * np.pi)
-        self.coupling = coupling
+        self.coupling = np.array(coupling, dtype=float)  # around, across
         self.slip = (rng.uniform(-0.3, 0.3), rng.uniform(-0.8, 0.8), rng.uniform(-0.5, 0.5))
         shape = (grid.n_theta, grid.n_y)
         self.kinematics = np.zeros((*shape, 4))
@@ -561,7 +562,7 @@ class WindowCase:
         angle = rng.uniform(0.0, 2.0 * np.pi, chosen.shape)
         target = (ratio * limit)[..., None] * np.stack([np.cos(angle), np.sin(angle)], -1)
         k = grid.stiffness[None, :]
-        k_n = self.coupling * k
+        k_around, k_across = self.coupling[0] * k, self.coupling[1] * k
         y = grid.y_centres[None, :]
         slip_x, slip_y, yaw_rate = self.slip
         base = np.stack([np.broadcast_to(slip_x - yaw_rate * y, x.shape),
@@ -572,17 +573,20 @@ class WindowCase:
         state[..., 2:] = np.where(chosen[..., None], 0.0, state[..., 2:])
         in_contact = (window_flags != kernels.OUT)[..., None]
         for _ in range(80):
-            if self.coupling > 0.0:
+            if self.coupling.any():
                 # the kernel couples to the neighbours' predicted mid-step deflections
                 predicted = np.where(in_contact,
                                      state[..., :2] + 0.5 * h * (state[..., 2:] - base), 0.0)
-                sums, count = _neighbour_sums(predicted, self.theta_index, grid.n_theta)
+                around, across, count = _neighbour_sums(predicted, self.theta_index,
+                                                        grid.n_theta)
+                k_total = (k + 2 * k_around + count * k_across)[..., None]
             else:
-                sums, count = np.zeros_like(state[..., :2]), np.zeros(x.shape)
-            k_total = (k + count * k_n)[..., None]
+                around = across = np.zeros_like(state[..., :2])
+                k_total = np.broadcast_to(k, x.shape)[..., None]
             m_h = (grid.mass[None, :] / h)[..., None]
             viscous = 0.5 * k_total * h + grid.damping[None, :, None]
-            rest = m_h * state[..., 2:] + k_n[..., None] * sums + viscous * base
+            rest = (m_h * state[..., 2:] + k_around[..., None] * around
+                    + k_across[..., None] * across + viscous * base)
             state[..., :2] = np.where(chosen[..., None], (rest - target) / k_total,
                                       state[..., :2])
         self.kinematics[self.theta_index] = state
@@ -666,7 +670,7 @@ LAYER_CASES = [(friction, wear, coupling)
                                       ("huemer", "energy_rate_evolution"),
                                       ("coulomb", "power_law_sliding"),
                                       ("coulomb", "energy_rate"), ("none", "none"))
-               for coupling in (0.0, 0.05)]
+               for coupling in ((0.0, 0.0), (0.08, 0.03))]
 
 
 @pytest.mark.parametrize(("friction", "wear", "coupling"), LAYER_CASES)
@@ -721,7 +725,7 @@ def test_brush_layer_step_entering_against_the_rolling_direction(tyre):
     """Reversed rolling (brushes enter at the trailing edge) and a partly lifted window."""
     model = small_model(tyre, "savkoor", "energy_rate_evolution")
     rng = np.random.default_rng(41)
-    for coupling in (0.0, 0.05):
+    for coupling in ((0.0, 0.0), (0.08, 0.03)):
         case = WindowCase(model, np.random.default_rng(rng.integers(2 ** 32)), coupling)
         case.rolling = -case.rolling
         case.randomise()
@@ -805,7 +809,7 @@ def test_advance_tyre(tyre, friction, wear, rigid, coupling, band_substeps):
                 footprint.trail, footprint.length, 2.0 * model.tyre.values["tread_depth"],
                 band_substeps, trailing_band(model, radius),
                 grid.mass, grid.stiffness, grid.damping, grid.area, grid.width,
-                model.tyre.values["neighbour_coupling"], code, params, table, wear_code,
+                model.coupling, code, params, table, wear_code,
                 wear_params, model.rho, model.tyre.values["land_ratio"], -footprint.x0,
                 radius, hub_vx, hub_vy, spin, model.camber_yaw_rate(spin, camber), rigid,
                 state.displacement,
@@ -819,7 +823,7 @@ def test_advance_tyre(tyre, friction, wear, rigid, coupling, band_substeps):
         # the band's sub-steps change the result only where the brushes are coupled
         _, together, _ = run(kernels.advance_tyre, band_substeps=1)
         differs = not np.array_equal(together, totals_k)
-        assert differs == (model.tyre.values["neighbour_coupling"] > 0.0)
+        assert differs == bool(model.coupling.any())
     context = f"{friction}/{wear}, rigid={rigid}, band sub-steps {band_substeps}"
     np.testing.assert_allclose(state_k.rotation, state_t.rotation, rtol=1e-13, atol=0.0)
     compare_states((state_k.kinematics, state_k.flags, state_k.pass_energy, state_k.wear_mass),

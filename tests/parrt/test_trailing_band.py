@@ -15,7 +15,10 @@ CALM = RigCondition(20.0, math.radians(0.5), 0.003, 0.0, 4500.0)
 
 @pytest.fixture(scope="module")
 def coarse(reference_tyre):
-    return reference_tyre.replace(circumferential_pitch=0.01, lateral_rows=6)
+    # with the reference tyre's 5 % coupling on this grid's own elements (coupling_pitch and
+    # coupling_rows its own), whose stiff neighbour springs are what the band resolves
+    return reference_tyre.replace(circumferential_pitch=0.01, lateral_rows=6,
+                                  coupling_pitch=0.01, coupling_rows=6)
 
 
 def wear(tyre, trailing_substeps: int, steps_per_pitch: int) -> float:

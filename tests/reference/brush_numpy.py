@@ -4,8 +4,10 @@ One step of the brushes in the patch window (``brush_layer_step``), vectorised o
 entries and rows. Per brush, as documented:
 
 * the tip (modal mass ``m``, shear spring ``K`` and damper ``c`` to its base, springs
-  ``coupling K`` to its four neighbours) moves at one velocity ``v'`` through the step:
-  ``m (v' - v) / h = -K u_mid + coupling K sum_mid - c (v' - v_base) + F`` for a stuck
+  ``coupling[0] K`` to its two neighbours around and ``coupling[1] K`` to those across) moves
+  at one velocity ``v'`` through the step: ``m (v' - v) / h = -K_total u_mid + coupling[0]
+  K around_mid + coupling[1] K across_mid - c (v' - v_base) + F`` (``K_total`` the shear
+  spring and all neighbour springs) for a stuck
   tip (``v' = 0``, it ends at rest), ``2 m (v' - v) / h = ...`` for a sliding one, whose
   end velocity is ``2 v' - v`` (at rest if that points against ``v'``), with the spring at
   mid-step, ``u_mid = u + h/2 (v' - v_base)``, and ``u`` advanced by ``h (v' - v_base)``;
@@ -119,14 +121,16 @@ def release_brush(kinematics: np.ndarray, flags: np.ndarray, pass_energy: np.nda
 
 
 def _neighbour_sums(start: np.ndarray, theta_index: np.ndarray, n_theta: int
-                    ) -> tuple[np.ndarray, np.ndarray]:
-    """Sum of the start-of-step deflections of each window brush's neighbours, and how many
-    neighbour springs it has (two circumferential ones always, one per existing lateral one)."""
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sums of the start-of-step deflections of each window brush's neighbours around and
+    across, and how many lateral neighbour springs it has (the two circumferential ones it
+    always has)."""
     n_w, n_y = start.shape[:2]
-    sums = np.zeros_like(start)
-    count = np.full((n_w, n_y), 2, dtype=np.int64)
-    sums[:, 1:] += start[:, :-1]
-    sums[:, :-1] += start[:, 1:]
+    around = np.zeros_like(start)
+    across = np.zeros_like(start)
+    count = np.zeros((n_w, n_y), dtype=np.int64)
+    across[:, 1:] += start[:, :-1]
+    across[:, :-1] += start[:, 1:]
     count[:, 1:] += 1
     count[:, :-1] += 1
     where_in_window = np.full(n_theta, -1, dtype=np.int64)
@@ -134,8 +138,8 @@ def _neighbour_sums(start: np.ndarray, theta_index: np.ndarray, n_theta: int
     for offset in (-1, 1):
         other = where_in_window[(theta_index + offset) % n_theta]
         present = other >= 0
-        sums[present] += start[other[present]]
-    return sums, count
+        around[present] += start[other[present]]
+    return around, across, count
 
 
 def in_band(member_x, trail, member_travel: float, band_width: float) -> np.ndarray:
@@ -205,17 +209,20 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     a, b = per_row(area), per_row(width)
     lead, trail = per_row(lead_edge), per_row(trail_edge)
     length = per_row(contact_length)
-    k_n = coupling * k
-    if coupling > 0.0:
+    k_around, k_across = coupling[0] * k, coupling[1] * k
+    if coupling[0] > 0.0 or coupling[1] > 0.0:
         if predicted is None:
             x_mid = x_end + 0.5 * rolling_speed * dt
             base_mid = np.stack([slip_x - yaw_rate * y, slip_y + yaw_rate * x_mid], axis=-1)
             predicted = np.where((flag != OUT)[..., None],
                                  kin[..., :2] + 0.5 * dt * (kin[..., 2:] - base_mid), 0.0)
-        neighbours, count = _neighbour_sums(predicted, theta_index, n_theta)
+        around, across, count = _neighbour_sums(predicted, theta_index, n_theta)
+        k_total = k + 2 * k_around + count * k_across
     else:
-        neighbours, count = np.zeros((n_w, n_y, 2)), np.zeros(shape, dtype=np.int64)
-    k_total = k + count * k_n
+        around = across = np.zeros((n_w, n_y, 2))
+        k_total = k
+    # the neighbours' pull on the tip
+    neighbours = k_around[..., None] * around + k_across[..., None] * across
 
     travel = abs(rolling_speed) * dt
     near_edge = (((trail - travel < x_end) & (x_end < trail + edge_band))
@@ -280,12 +287,12 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
         vy = np.where(entering, by, state[:, VY])
         pass_e = np.where(entering, 0.0, energy[on])
 
-        mj, kt, kn, cj = m[on], k_total[on], k_n[on], c[on]
+        mj, kt, cj = m[on], np.broadcast_to(k_total, shape)[on], c[on]
         m_h = mj / h
         viscous = 0.5 * kt * h + cj
         admittance = m_h + viscous
-        drive_x = m_h * vx - kt * ux + kn * neighbours[on][:, 0] + viscous * bx
-        drive_y = m_h * vy - kt * uy + kn * neighbours[on][:, 1] + viscous * by
+        drive_x = m_h * vx - kt * ux + neighbours[on][:, 0] + viscous * bx
+        drive_y = m_h * vy - kt * uy + neighbours[on][:, 1] + viscous * by
         drive = np.hypot(drive_x, drive_y)
         factor = nominal_pressure(factor_grid, grid_x0, grid_dx, 1.0, xs, rows[on])
         limit = static_coefficient(friction_code, friction_params, factor) * normal

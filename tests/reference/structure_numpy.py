@@ -109,7 +109,7 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         common = (*footprint, edge_band, *brushes)
         laws = (friction_code, friction_params, friction_table, wear_code, wear_params, rho,
                 land_ratio)
-        if coupling > 0.0 and band_substeps > 1:
+        if (coupling[0] > 0.0 or coupling[1] > 0.0) and band_substeps > 1:
             # the trailing band in sub-steps, its neighbours predicted anew before each;
             # the rest of the patch in one step, seeing the band at its start-of-step state
             member_travel = abs(rolling_speed) * dt
