@@ -186,7 +186,7 @@ _DECLARED: list[Parameter] = [
        PAPER_002 + ", section 2.2 (non-uniform axial spacing)"),
     _p("grid", "trailing_substeps", "1", 1, 32,
        "sub-steps in which the brushes near the trailing edge are advanced together (1: with "
-       "the rest of the patch); 8 converges small-slip wear at the default step",
+       "the rest of the patch); 8 converges small-slip wear in the step (not in the grid)",
        "docs/tyre.md, Small slip"),
 ]
 

@@ -68,7 +68,7 @@ grid:
   circumferential_pitch: 0.005  # m; seed 002's reference grid (DESIGN section 10)
   lateral_rows: 20
   shoulder_refinement: 0.5      # rows crowd at the shoulders, where pressure and wear change fastest
-  trailing_substeps: 1          # trailing-edge brushes step with the rest; 8 converges calm-driving wear at about 0.6 of the speed (docs/tyre.md, Small slip)
+  trailing_substeps: 1          # trailing-edge brushes step with the rest; 8 converges calm-driving wear in the step at about 0.6 of the speed, while at this grid the step's error and the grid's nearly cancel (docs/tyre.md, Small slip)
 
 friction:
   model: savkoor     # eq. 4 of seed 002, log base 10, speeds in m/s
