@@ -12,7 +12,7 @@ default), 16 and 32 steps per pitch. Prints, in g/km (and the frictional power, 
   independent brushes;
 * rows across refined at 2.5 mm (rigid carcass, 8 steps per pitch);
 * the free carcass (the steady state of docs/tyre.md's figures) at the default step and at 16
-  steps per pitch.
+  steps per pitch, and at 1 deg and 1 % drive slip.
 
 Ends with ``RESULT default_grid_error=<w(5 mm) / limit - 1, rigid, step-converged>
 default_error=<the same at the default step, free carcass>``. Run:
@@ -38,6 +38,8 @@ from tests.reference.brush_continuum import independent_brush_limit  # noqa: E40
 
 TYRE = ROOT / "scenarios" / "tyres" / "reference_195_65_R15.yaml"
 CALM = RigCondition(20.0, math.radians(0.5), 0.003, 0.0, 4500.0)
+OTHERS = {"1 deg": RigCondition(20.0, math.radians(1.0), 0.0, 0.0, 4500.0),
+          "1 % drive slip": RigCondition(20.0, 0.0, 0.01, 0.0, 4500.0)}
 PITCHES = (0.01, 0.005, 0.0025, 0.00125, 0.000625, 0.0003125)
 ROWS = 20
 
@@ -97,6 +99,19 @@ def main() -> None:
     free_default = sequence("free carcass", tyre, 2, PITCHES[:5], rigid=False)
     free_fine = sequence("free carcass", tyre, 16, PITCHES[:6], rigid=False)
     free_limit = 2 * free_fine[-1] - free_fine[-2]
+    for label, condition in OTHERS.items():
+        values = []
+        for pitch in PITCHES[1:5]:
+            model = TyreModel(tyre, pitch=pitch, rows=ROWS)
+            values.append(steady_state(model, condition, dt=time_step(model, condition, 16))
+                          .wear_rate / condition.speed * 1e6)
+        model = TyreModel(tyre)
+        default = steady_state(model, condition).wear_rate / condition.speed * 1e6
+        other_limit = 2 * values[-1] - values[-2]
+        print(f"\n{label}, free carcass, 16 steps per pitch, 5 to 0.625 mm: "
+              + "  ".join(f"{w:.4f}" for w in values)
+              + f" g/km; limit {other_limit:.4f}; default {default:.4f} "
+              f"({default / other_limit - 1:+.1%})")
     print(f"\nRESULT default_grid_error={coupled[32][1] / limit - 1:+.4f} "
           f"default_error={free_default[1] / free_limit - 1:+.4f}")
 
