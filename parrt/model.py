@@ -117,6 +117,12 @@ class TyreModel:
         Mean worn depth of each lateral row [m], ``(rows,)``: a worn tyre. The tread blocks are
         shorter (stiffer in shear, lighter) and the worn profile moves the footprint pressure
         away from the worn rows. Default new.
+
+    Attributes
+    ----------
+    coupling : numpy.ndarray
+        Neighbour spring stiffness around and across as fractions of a brush's own, for this
+        grid (:func:`parrt.grid.coupling_ratios`) [-].
     """
 
     def __init__(self, tyre: TyreParameters, *, pitch: float | None = None,
