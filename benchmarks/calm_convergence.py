@@ -19,7 +19,7 @@ default_error=<the same at the default step, free carcass>``. Run:
 
     python benchmarks/calm_convergence.py
 
-About three minutes on one core after compilation.
+About five minutes on one core after compilation.
 """
 
 from __future__ import annotations
