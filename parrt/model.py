@@ -14,7 +14,7 @@ import numpy as np
 from parrt import kernels
 from parrt.footprint import FOOTPRINT_MODELS, Footprint, Foundation, roll_stiffness, solve_footprint
 from parrt.friction import FRICTION_LAWS
-from parrt.grid import BrushGrid, build_grid
+from parrt.grid import BrushGrid, build_grid, coupling_ratios
 from parrt.inputs import InputError
 from parrt.kernels import N_KINEMATICS, N_STRUCTURE, OUT, UX, UY, VX, VY
 from parrt.parameters import TyreParameters
@@ -117,6 +117,12 @@ class TyreModel:
         Mean worn depth of each lateral row [m], ``(rows,)``: a worn tyre. The tread blocks are
         shorter (stiffer in shear, lighter) and the worn profile moves the footprint pressure
         away from the worn rows. Default new.
+
+    Attributes
+    ----------
+    coupling : numpy.ndarray
+        Neighbour spring stiffness around and across as fractions of a brush's own, for this
+        grid (:func:`parrt.grid.coupling_ratios`) [-].
     """
 
     def __init__(self, tyre: TyreParameters, *, pitch: float | None = None,
@@ -125,6 +131,7 @@ class TyreModel:
         n_rows = int(tyre.values["lateral_rows"] if rows is None else rows)
         self.worn_depth = check_worn_depth(worn_depth, n_rows, tyre.values["tread_depth"])
         self.grid = build_grid(tyre, pitch=pitch, rows=rows, worn_depth=self.worn_depth)
+        self.coupling = coupling_ratios(tyre, self.grid)
         friction = FRICTION_LAWS.get(tyre.friction.name)
         wear = WEAR_LAWS.get(tyre.wear.name)
         self.friction_code = friction.code

@@ -55,7 +55,9 @@ geometry:
   tread_depth: 0.008       # m; new passenger tread
   land_ratio: 0.70         # rubber share of a summer/all-season pattern (30 % void)
   block_length: 0.025      # m; circumferential block pitch of a passenger pattern
-  neighbour_coupling: 0.05 # undertread shear between neighbouring elements, 5 % of the element shear stiffness
+  neighbour_coupling: 0.05 # undertread shear between neighbouring elements, 5 % of the element shear stiffness on the grid below
+  coupling_pitch: 0.005    # m; the grid neighbour_coupling is given on (a finer grid couples its smaller elements more strongly)
+  coupling_rows: 20
 
 operating:
   inflation_pressure: 2.2e5  # Pa; placard pressure of a loaded saloon
@@ -66,7 +68,7 @@ grid:
   circumferential_pitch: 0.005  # m; seed 002's reference grid (DESIGN section 10)
   lateral_rows: 20
   shoulder_refinement: 0.5      # rows crowd at the shoulders, where pressure and wear change fastest
-  trailing_substeps: 1          # trailing-edge brushes step with the rest; 8 converges calm-driving wear at about 0.6 of the speed (docs/tyre.md, Small slip)
+  trailing_substeps: 1          # trailing-edge brushes step with the rest; 8 converges calm-driving wear in the step at about 0.6 of the speed, while at this grid the step's error and the grid's nearly cancel (docs/tyre.md, Small slip)
 
 friction:
   model: savkoor     # eq. 4 of seed 002, log base 10, speeds in m/s
