@@ -21,8 +21,9 @@ from scenarios.progress import WORKERS_HELP, default_workers
 RIG_CORE_SECONDS = 120.0
 #: Real-time factor of the 14-DOF car on table tyres, one core (benchmarks/vehicle_ideal_track.py).
 VEHICLE_REAL_TIME_FACTOR = 150.0
-#: Real-time factor of one brush tyre at the reference grid, one core (benchmarks/brush_kernel.py).
-BRUSH_REAL_TIME_FACTOR = 1.2
+#: Real-time factor of one brush tyre at the reference grid at 3 deg, one core
+#: (benchmarks/brush_kernel.py: 2.10); gentler driving runs faster.
+BRUSH_REAL_TIME_FACTOR = 2.0
 #: Coupled mode runs the four brush tyres inside the car's loop on one core (docs/vehicle.md).
 COUPLED_REAL_TIME_FACTOR = 0.25
 _REFERENCE_BRUSHES = 398 * 20  # brushes of the reference grid
