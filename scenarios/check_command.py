@@ -16,9 +16,9 @@ from parrt.inputs import load_yaml
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers
 
-#: Core-seconds of one test-rig characterisation of a new tyre at the reference grid
-#: (5 mm x 20 rows): about a minute of wall time on two cores.
-RIG_CORE_SECONDS = 120.0
+#: Core-seconds of one test-rig characterisation of a new tyre at the reference grid (5 mm x
+#: 20 rows): 39 s on one worker (benchmarks/chain_cost.py, the sweep case).
+RIG_CORE_SECONDS = 40.0
 #: Real-time factor of the 14-DOF car on table tyres, one core (benchmarks/vehicle_ideal_track.py).
 VEHICLE_REAL_TIME_FACTOR = 150.0
 #: Real-time factor of one brush tyre at the reference grid at 3 deg, one core
