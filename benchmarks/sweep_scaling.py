@@ -1,10 +1,11 @@
 """Speed of a sensitivity sweep with one and with two worker processes.
 
-A reduced sweep of the reference tyre (two Table 1 parameters at -25 % / +25 % and the
+A reduced sweep of the reference tyre (four Table 1 parameters at -25 % / +25 % and the
 nominal, redrive mode: each virtual tyre characterised on the test rig, the car driven, the
 four brush tyres run) over a short track on a coarse brush grid, with an empty table cache so
 every case pays for its characterisation. The same sweep runs with one worker and with two,
-side by side, into fresh folders. Prints each case's stage times and ends with
+side by side, into fresh folders (nine cases take five rounds on two workers, so 1.8 is the
+best speed-up they can show). Prints each case's stage times and ends with
 
     RESULT wall_1_worker_s=<a> wall_2_workers_s=<b> speedup=<a/b> case_core_s=<core-s per case>
 
@@ -53,7 +54,7 @@ def write_scenario(folder: Path, pitch: float, rows: int) -> Path:
     (folder / "drive.yaml").write_text(drive)
     run = folder / "run.yaml"
     run.write_text("name: sweep benchmark\ndrive: drive.yaml\nwheels: [LF, RF, LR, RR]\n"
-                   "chunk: 0.002\nsweep:\n  parameters: [E_prime, K_sy]\n"
+                   "chunk: 0.002\nsweep:\n  parameters: [E_prime, K_sy, tan_delta, rho]\n"
                    "  factors: [0.75, 1.25]\n  modes: [redrive]\n")
     return run
 
