@@ -14,12 +14,11 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-import xarray as xr
 
 from diagnose.channels import spec
 from diagnose.column_map import ColumnMap, Entry, assemble, parse_column_map
 from diagnose.mdf import load_mdf
-from diagnose.recording import Recording, load_netcdf
+from diagnose.recording import Recording, load_netcdf, read_netcdf
 from diagnose.units import to_si
 from parrt.inputs import (
     InputError,
@@ -157,11 +156,7 @@ def load_netcdf_mapped(path: str | Path, column_map: Mapping | str | Path) -> Re
         raise InputError(f"a '{next(iter(cmap.options))}' section does not apply to netCDF",
                          file=cmap.file, key=next(iter(cmap.options)))
     row = _row_dim(cmap)
-    try:
-        with xr.open_dataset(path, decode_times=False) as handle:
-            dataset = handle.load()
-    except (OSError, ValueError) as exc:
-        raise InputError(f"not a readable netCDF file ({exc})", file=path) from None
+    dataset = read_netcdf(path)
     columns: dict[Entry, np.ndarray] = {}
     for entry in cmap.entries:
         if entry.column not in dataset.variables:

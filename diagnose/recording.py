@@ -177,12 +177,16 @@ class Recording:
         return path
 
 
+def read_netcdf(path: str | Path) -> xr.Dataset:
+    """The whole of a netCDF file, times undecoded; an unreadable file is an InputError."""
+    try:
+        with xr.open_dataset(path, decode_times=False) as handle:
+            return handle.load()
+    except (OSError, ValueError) as exc:
+        raise InputError(f"not a readable netCDF file ({exc})", file=path) from None
+
+
 def load_netcdf(path: str | Path) -> Recording:
     """Read a recording written in the schema (any subset of channels)."""
     path = Path(path)
-    try:
-        with xr.open_dataset(path, decode_times=False) as handle:
-            dataset = handle.load()
-    except (OSError, ValueError) as exc:
-        raise InputError(f"not a readable netCDF file ({exc})", file=path) from None
-    return Recording(dataset, source=str(path))
+    return Recording(read_netcdf(path), source=str(path))
