@@ -39,7 +39,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from parrt.parameters import load_tyre  # noqa: E402
-from scenarios.coupled import agreement, run_coupled, run_two_stage  # noqa: E402
+from scenarios.coupled import run_coupled  # noqa: E402
+from scenarios.coupling_comparison import agreement, run_two_stage  # noqa: E402
 from scenarios.drive_command import load_drive_scenario  # noqa: E402
 from scenarios.progress import progress_bar  # noqa: E402
 from tracks import load_track  # noqa: E402

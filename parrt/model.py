@@ -2,7 +2,8 @@
 
 :class:`TyreModel` validates once and holds what the kernels need as arrays;
 :class:`TyreState` is everything that evolves (brush deflections and wear, ring and plate).
-Orchestration (test rig, simulation mode) lives in :mod:`parrt.rig`.
+The tyre's advance over a step is :mod:`parrt.stepper`; orchestration lives in
+:mod:`parrt.rig` (test rig) and :mod:`parrt.simulate` (simulation mode).
 """
 
 from __future__ import annotations
@@ -140,6 +141,8 @@ class TyreModel:
         self.wear_code = wear.code
         self.wear_params = wear.pack(tyre.wear.values)
         FOOTPRINT_MODELS.get(tyre.footprint.name)
+        # every tyre step asks for the rolling radius: the stiffness behind it is kept
+        self._vertical_stiffness = vertical_stiffness(tyre)
         self._footprints: dict[tuple[float, float, bytes], Footprint] = {}
         self._factor_key: Footprint | None = None
         self._stepping: dict[tuple[float, float, float], tuple] = {}
@@ -152,7 +155,7 @@ class TyreModel:
 
     def vertical_stiffness(self) -> float:
         """Secant vertical stiffness at the reference load [N/m]."""
-        return vertical_stiffness(self.tyre)
+        return self._vertical_stiffness
 
     def rolling_radius(self, fz: float) -> float:
         """Effective rolling radius [m]: unloaded radius less a third of the deflection."""
@@ -187,7 +190,7 @@ class TyreModel:
         Keyed by the exact inputs: a key rounded from them would hand a later call the
         matrices of an earlier, slightly different load or spin, and make a run's results
         depend on what the model computed before. Callers that want reuse pass values on a
-        grid (:mod:`scenarios.coupled`).
+        grid (:func:`parrt.stepper.footprint_load`, :func:`parrt.stepper.spin_on_grid`).
         """
         key = (float(fz), float(spin), float(dt))
         if key not in self._stepping:

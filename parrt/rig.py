@@ -1,6 +1,6 @@
 """Test rig: the tyre on a flat road under imposed hub motion (seed 002, "testrig" mode).
 
-Three solvers share the kernels of :mod:`parrt.kernels`:
+Three solvers share the tyre step of :mod:`parrt.stepper`:
 
 * :func:`simulate` integrates the full tyre (brushes, ring, plate) in time;
 * :func:`steady_state` finds the steady rolling state: the brush layer is marched through the
@@ -16,12 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from parrt import kernels
-from parrt.footprint import Footprint
+from parrt import kernels, stepper
 from parrt.inputs import InputError
 from parrt.kernels import (
     N_STRUCTURE,
-    N_TOTALS,
     PLATE_X,
     PLATE_Y,
     PLATE_YAW,
@@ -42,11 +40,7 @@ from parrt.kernels import (
     TOTAL_WEAR_MASS,
 )
 from parrt.model import TyreModel, TyreState
-
-STEPS_PER_PITCH = 2  # default time resolution: two steps while a brush moves one pitch
-# the trailing band advanced together (`trailing_substeps`): two brush pitches in the patch
-TRAILING_BAND_PITCHES = 2.0
-MAX_STEP = 2e-4  # s: at low speed the structure, not the pitch, limits the step
+from parrt.stepper import STEPS_PER_PITCH, start_under_load, step_size, to_wheel_frame
 
 
 @dataclass(frozen=True)
@@ -174,18 +168,10 @@ class SteadyResult:
 
 def time_step(model: TyreModel, condition: RigCondition,
               steps_per_pitch: int = STEPS_PER_PITCH) -> float:
-    """Step [s] in which the belt moves ``1/steps_per_pitch`` of a brush pitch, at most
-    ``MAX_STEP``.
-
-    A whole number of steps per pitch makes the steady state exactly periodic in steps, so
-    averages over whole pitches carry no phase error.
-    """
-    radius = model.rolling_radius(condition.fz)
-    rolling = abs(condition.spin(radius)) * radius
-    if rolling <= 0.0:
-        return MAX_STEP / steps_per_pitch
-    patch_pitch = radius * 2.0 * math.pi / model.grid.n_theta
-    return min(patch_pitch / (steps_per_pitch * rolling), MAX_STEP)
+    """The tyre's own step under ``condition`` [s] (:func:`parrt.stepper.step_size`): the belt
+    moves ``1/steps_per_pitch`` of a brush pitch in it, at most ``MAX_STEP``."""
+    return step_size(model, condition.fz, condition.spin(model.rolling_radius(condition.fz)),
+                     steps_per_pitch)
 
 
 def patch_pitch_steps(model: TyreModel, condition: RigCondition, dt: float) -> float:
@@ -195,104 +181,16 @@ def patch_pitch_steps(model: TyreModel, condition: RigCondition, dt: float) -> f
     return radius * 2.0 * math.pi / model.grid.n_theta / (rolling * dt)
 
 
-def edge_band(model: TyreModel, travel: float) -> float:
-    """Width of the sub-stepped band inside each patch edge [m].
-
-    Inside an edge the friction limit rises from zero with the pressure: at a distance ``s``
-    from the edge it changes by about ``travel / s`` while the belt moves on by ``travel`` in a
-    step. The band is where that exceeds ``1 / EDGE_SUBSTEPS``, ``EDGE_SUBSTEPS * travel``
-    wide, and never wider than the pressure ramp, twice the tread depth over which the tread
-    spreads the belt's edge load (:func:`parrt.footprint.taper`).
-    """
-    return min(2.0 * model.tyre.values["tread_depth"], kernels.EDGE_SUBSTEPS * abs(travel))
-
-
-def trailing_band(model: TyreModel, radius: float) -> float:
-    """Width of the trailing band that ``trailing_substeps`` advances together [m]:
-    ``TRAILING_BAND_PITCHES`` brush pitches in the patch, at the rolling radius ``radius``."""
-    return TRAILING_BAND_PITCHES * 2.0 * math.pi * radius / model.grid.n_theta
-
-
-def advance_brushes(kernel, model: TyreModel, state: TyreState, footprint: Footprint,
-                    factor: np.ndarray,
-                    pressure_scale: float, radius: float, n_steps: int, dt: float,
-                    hub_vx: float, hub_vy: float, spin: float, tilt: float, rigid: bool,
-                    matrices: tuple[np.ndarray, ...], totals: np.ndarray,
-                    states: np.ndarray) -> None:
-    """Run ``n_steps`` of the time-stepping kernel on the tyre's grid, laws and footprint.
-
-    Parameters
-    ----------
-    kernel
-        :func:`parrt.kernels.advance_tyre` or its numpy twin.
-    model, state
-        The tyre and its state (updated).
-    footprint, factor
-        The footprint (:meth:`parrt.model.TyreModel.footprint`) and its friction factor grid.
-    pressure_scale
-        Load over the footprint's load [-].
-    radius
-        Rolling radius [m]; the brushes' road area shrinks with it (``patch_compression``).
-    n_steps, dt
-        Steps and step [s].
-    hub_vx, hub_vy
-        Contact velocity of the hub in the wheel frame [m/s].
-    spin
-        Wheel spin [rad/s].
-    tilt
-        Inclination of the ring to the road [rad] (camber plus the ring's own tilt).
-    rigid
-        Hold the carcass rigid.
-    matrices
-        :meth:`parrt.model.TyreModel.stepping_matrices` for the step.
-    totals, states
-        Out: brush totals and carcass states per step, ``(n_steps, N_TOTALS)`` and
-        ``(n_steps, N_STRUCTURE)``.
-    """
-    grid = model.grid
-    values = model.tyre.values
-    kernel(
-        n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
-        state.wear_mass, grid.y_centres, footprint.pressure, factor, footprint.x0,
-        footprint.dx, pressure_scale, footprint.lead, footprint.trail, footprint.length,
-        edge_band(model, spin * radius * dt), int(values["trailing_substeps"]),
-        trailing_band(model, radius), grid.mass, grid.stiffness, grid.damping,
-        grid.area * (radius / values["unloaded_radius"]), grid.width,
-        model.coupling, model.friction_code, model.friction_params,
-        model.friction_table, model.wear_code, model.wear_params, model.rho,
-        values["land_ratio"], -footprint.x0, radius, hub_vx, hub_vy, spin,
-        model.camber_yaw_rate(spin, tilt), rigid, state.displacement, state.velocity,
-        state.acceleration, *matrices, totals, states)
-
-
 def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_steps: int,
              dt: float, rigid: bool, ring_tilt: float,
-             kernel=kernels.advance_tyre, footprint_fz: float | None = None,
-             spin: float | None = None) -> tuple[np.ndarray, np.ndarray]:
-    # the footprint follows the ring's tilt in steps of 1e-4 rad (0.006 deg), so that a
-    # steady run reuses it; a footprint solved at a nearby load is scaled to the actual one
-    footprint_fz = condition.fz if footprint_fz is None else footprint_fz
-    footprint = model.footprint(footprint_fz, round(condition.camber + ring_tilt, 4))
-    pressure_scale = condition.fz / footprint_fz
-    radius = model.rolling_radius(condition.fz)
-    spin = condition.spin(radius) if spin is None else spin
+             kernel=kernels.advance_tyre) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`parrt.stepper.advance` under the rig's imposed condition, the ring tilted by
+    ``ring_tilt`` [rad]."""
+    spin = condition.spin(model.rolling_radius(condition.fz))
     hub_vx, hub_vy = condition.hub_velocity
-    totals = np.zeros((n_steps, N_TOTALS))
-    states = np.zeros((n_steps, N_STRUCTURE))
-    advance_brushes(kernel, model, state, footprint, model.factor_grid(footprint),
-                    pressure_scale, radius, n_steps, dt, hub_vx, hub_vy, spin,
-                    condition.camber + ring_tilt, rigid,
-                    model.stepping_matrices(condition.fz, spin, dt), totals, states)
-    _check_finite(totals, condition)
-    return totals, states
-
-
-def _check_finite(totals: np.ndarray, condition: RigCondition) -> None:
-    bad = ~np.isfinite(totals[:, :TOTAL_WEAR_MASS + 1]).all(axis=1)
-    if bad.any():
-        raise FloatingPointError(
-            f"tyre model blew up at step {int(np.argmax(bad))} under {condition}: "
-            "reduce the time step or check the structural parameters")
+    return stepper.advance(model, state, n_steps, dt, hub_vx, hub_vy, spin,
+                           condition.camber + ring_tilt, condition.fz, rigid=rigid,
+                           kernel=kernel)
 
 
 def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
@@ -325,9 +223,7 @@ def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
     if state is None:
         state = model.new_state()
         if not rigid:
-            force = np.zeros(N_STRUCTURE)
-            force[RING_Z] = condition.fz
-            state.displacement[:] = model.structure(condition.fz, 0.0).static_deflection(force)
+            start_under_load(model, state, condition.fz)
     n_total = max(int(round(duration / dt)), 1)
     per_chunk = max(int(round(chunk / dt)), 1)
     totals, states = [], []
@@ -341,12 +237,6 @@ def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
         done += n
     time = dt * np.arange(1, n_total + 1)
     return RigRun(time, np.concatenate(totals), np.concatenate(states), state, dt)
-
-
-def to_wheel_frame(fx_plate, fy_plate, plate_yaw):
-    """Rotate contact forces from the (yawed) plate's axes to the wheel's (ISO W) axes."""
-    cos_yaw, sin_yaw = np.cos(plate_yaw), np.sin(plate_yaw)
-    return (fx_plate * cos_yaw - fy_plate * sin_yaw, fx_plate * sin_yaw + fy_plate * cos_yaw)
 
 
 def _structure_force(totals: np.ndarray) -> np.ndarray:

@@ -22,7 +22,6 @@ from parrt.kernels import (
     N_TOTALS,
     PLATE_YAW,
     RING_CAMBER,
-    RING_Z,
     TOTAL_FRICTION_POWER,
     TOTAL_FX,
     TOTAL_FY,
@@ -31,9 +30,17 @@ from parrt.kernels import (
     TOTAL_WEAR_MASS,
 )
 from parrt.model import TyreModel, TyreState
-from parrt.rig import RigCondition, _advance, time_step, to_wheel_frame
+from parrt.rig import RigCondition
+from parrt.stepper import (
+    LOAD_STEP,
+    advance,
+    footprint_load,
+    start_under_load,
+    step_count,
+    step_size,
+    to_wheel_frame,
+)
 
-LOAD_STEP = 50.0  # N: footprints are solved at loads on this grid and scaled in between
 SLIP_LIMIT = 0.95  # |slip ratio| the force tracking may command
 TRACKING_TIME = 0.02  # s: time constant of the force tracking
 # rad: the most the lateral force tracking may add to the history's slip angle; beyond it the
@@ -165,21 +172,20 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
         kappa = float(np.clip(inputs["slip_ratio"] + correction, -SLIP_LIMIT, SLIP_LIMIT))
         condition = RigCondition(speed_x / max(math.cos(alpha), 1e-6), alpha, kappa,
                                  inputs["camber"], fz)
-        dt = time_step(model, condition)
-        steps = max(int(math.ceil((t1 - t0) / dt)), 1)
+        radius = model.rolling_radius(fz)
+        spin = condition.spin(radius)
+        steps = step_count(t1 - t0, step_size(model, fz, spin), slack=0.0)
         dt = (t1 - t0) / steps
-        footprint_fz = max(LOAD_STEP * round(fz / LOAD_STEP), LOAD_STEP)
-        if state.displacement[RING_Z] == 0.0:
-            # a tyre that has never carried load starts at its static deflection under it
-            force = np.zeros_like(state.displacement)
-            force[RING_Z] = fz
-            state.displacement[:] = model.structure(fz, 0.0).static_deflection(force)
-        totals, structure = _advance(model, condition, state, steps, dt, False,
-                                     float(state.displacement[RING_CAMBER]),
-                                     footprint_fz=footprint_fz)
-        if not np.all(np.isfinite(totals)):
+        start_under_load(model, state, fz)
+        hub_vx, hub_vy = condition.hub_velocity
+        try:
+            totals, structure = advance(
+                model, state, steps, dt, hub_vx, hub_vy, spin,
+                condition.camber + float(state.displacement[RING_CAMBER]), fz,
+                footprint_fz=footprint_load(fz))
+        except FloatingPointError as blow_up:
             raise FloatingPointError(
-                f"tyre {history.label} blew up at t = {t0:.4f} s under {condition}")
+                f"tyre {history.label} blew up at t = {t0:.4f} s: {blow_up}") from blow_up
         means[k] = totals.mean(axis=0)
         means[k, TOTAL_WEAR_MASS] = totals[:, TOTAL_WEAR_MASS].sum() / (t1 - t0)
         fx, fy = to_wheel_frame(totals[:, TOTAL_FX], totals[:, TOTAL_FY],

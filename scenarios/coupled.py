@@ -4,22 +4,22 @@ The two-stage chain drives the car on table tyres and replays each wheel's hub h
 brush tyre afterwards. Here the brush tyres give the car its forces: each vehicle step hands
 every tyre its wheel's contact velocity in the wheel frame, spin, inclination and load
 (:func:`vehicle.kernels.wheel_inputs`), the tyre is advanced over the step
-(:func:`parrt.kernels.advance_tyre`) and its Fx, Fy, Mz at the end of it act on the car over
-the step (:func:`vehicle.simulation.run_external`). The slip angle the tyre sees is that of the
-chassis motion itself, and the wheel spin balances the drive and brake torque against the brush
-tyre's own Fx. ``docs/vehicle.md`` (coupled mode) gives the reasons and the figures.
+(:func:`parrt.stepper.advance`, the step of the test rig and of simulation mode) and its Fx,
+Fy, Mz at the end of it act on the car over the step (:func:`vehicle.simulation.run_external`).
+The slip angle the tyre sees is that of the chassis motion itself, and the wheel spin balances
+the drive and brake torque against the brush tyre's own Fx. ``docs/vehicle.md`` (coupled mode)
+gives the reasons and the figures.
 
-Orchestration only: the numerics are in :mod:`vehicle.kernels` and :mod:`parrt.kernels`.
+The car-loop adapter only: the numerics are in :mod:`vehicle.kernels` and :mod:`parrt.stepper`.
 :func:`run_coupled` returns what the two-stage path produces (the vehicle run Dataset, one
 chunk Dataset per wheel in the layout of :func:`parrt.simulate.history_dataset`, and each
-tyre's final state with its wear map).
+tyre's final state with its wear map); :mod:`scenarios.coupling_comparison` runs the two-stage
+chain on the same inputs and compares the two.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
-import time as _time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -27,13 +27,11 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from parrt import kernels
 from parrt.kernels import (
     N_STRUCTURE,
     N_TOTALS,
     PLATE_YAW,
     RING_CAMBER,
-    RING_Z,
     TOTAL_FX,
     TOTAL_FY,
     TOTAL_MZ,
@@ -41,23 +39,20 @@ from parrt.kernels import (
 )
 from parrt.model import TyreModel, TyreState
 from parrt.parameters import TyreParameters
-from parrt.rig import MAX_STEP, STEPS_PER_PITCH, advance_brushes
 from parrt.ring import longitudinal_stiffness
-from parrt.simulate import LOAD_STEP, HubHistory, history_dataset, slip_stiffness_estimate
+from parrt.simulate import HubHistory, history_dataset, slip_stiffness_estimate
+from parrt.stepper import (
+    StepTimes,
+    advance,
+    footprint_load,
+    spin_on_grid,
+    start_under_load,
+    step_count,
+    step_size,
+    to_wheel_frame,
+)
 from vehicle import kernels as vk
 from vehicle.simulation import WHEELS, TyreBlowUpError
-
-SPIN_STEP = 0.5  # rad/s: the ring's gyroscopic terms are evaluated on this grid of spin rates
-
-
-@dataclass
-class StepTimes:
-    """Where the wall time of the tyre side of a coupled run went [s]."""
-
-    brush: float = 0.0  # inside parrt.kernels.advance_tyre
-    footprints: float = 0.0  # footprint look-ups (solves when the load or tilt moved on)
-    structure: float = 0.0  # ring and plate stepping matrices
-    steps: int = 0  # vehicle steps taken
 
 
 class WheelTyre:
@@ -73,10 +68,6 @@ class WheelTyre:
     def __init__(self, model: TyreModel) -> None:
         self.model = model
         self.state = model.new_state()
-        # the rolling radius falls linearly with the load (TyreModel.rolling_radius)
-        self.free_radius = model.rolling_radius(0.0)
-        self.radius_per_load = self.free_radius - model.rolling_radius(1.0)
-        self.pitch_angle = 2.0 * math.pi / model.grid.n_theta
         self._slopes: dict[float, tuple[float, float, float]] = {}
         self._totals = np.zeros((0, N_TOTALS))
         self._structure = np.zeros((0, N_STRUCTURE))
@@ -87,11 +78,11 @@ class WheelTyre:
         """Advance the tyre by ``dt`` [s] on held hub inputs (wheel-frame contact velocity
         [m/s], spin [rad/s], inclination [rad], load [N] > 0).
 
-        What :func:`parrt.rig._advance` does, with the tyre's own step fitted a whole number
-        of times into ``dt`` (:meth:`tyre_steps`), and the ring and plate matrices on the
-        grid of loads of the footprints (``LOAD_STEP``) and of spin rates (``SPIN_STEP``), so
-        that they are reused from step to step: solving them anew every vehicle step cost
-        more than a coarse grid's brushes.
+        :func:`parrt.stepper.advance` with the tyre's own step fitted a whole number of times
+        into ``dt`` (:func:`parrt.stepper.step_count`), and the ring and plate matrices on the
+        grid of loads of the footprints (:func:`parrt.stepper.footprint_load`) and of spin
+        rates (:func:`parrt.stepper.spin_on_grid`), so that they are reused from step to step:
+        solving them anew every vehicle step cost more than a coarse grid's brushes.
 
         Returns
         -------
@@ -107,69 +98,24 @@ class WheelTyre:
         """
         model = self.model
         state = self.state
-        times = self.times
-        radius = self.rolling_radius(fz)
-        n_steps = self.tyre_steps(fz, spin, dt)
-        step = dt / n_steps
-        footprint_fz = max(LOAD_STEP * round(fz / LOAD_STEP), LOAD_STEP)
-        if state.displacement[RING_Z] == 0.0:
-            # a tyre that has never carried load starts at its static deflection under it
-            force = np.zeros(N_STRUCTURE)
-            force[RING_Z] = fz
-            state.displacement[:] = model.structure(fz, 0.0).static_deflection(force)
-        tilt = camber + float(state.displacement[RING_CAMBER])
-        clock = _time.perf_counter()
-        footprint = model.footprint(footprint_fz, round(tilt, 4))
-        factor = model.factor_grid(footprint)
-        between = _time.perf_counter()
-        matrices = model.stepping_matrices(footprint_fz, SPIN_STEP * round(spin / SPIN_STEP),
-                                           step)
+        n_steps = step_count(dt, step_size(model, fz, spin))
+        start_under_load(model, state, fz)
         if self._totals.shape[0] < n_steps:
             self._totals = np.zeros((n_steps, N_TOTALS))
             self._structure = np.zeros((n_steps, N_STRUCTURE))
-        totals = self._totals[:n_steps]
-        structure = self._structure[:n_steps]
-        started = _time.perf_counter()
-        advance_brushes(kernels.advance_tyre, model, state, footprint, factor,
-                        fz / footprint_fz, radius, n_steps, step, vx, vy, spin, tilt, False,
-                        matrices, totals, structure)
-        finished = _time.perf_counter()
-        times.footprints += between - clock
-        times.structure += started - between
-        times.brush += finished - started
+        load = footprint_load(fz)
+        totals, structure = advance(
+            model, state, n_steps, dt / n_steps, vx, vy, spin,
+            camber + float(state.displacement[RING_CAMBER]), fz, footprint_fz=load,
+            structure_at=(load, spin_on_grid(spin)),
+            out=(self._totals[:n_steps], self._structure[:n_steps]), times=self.times)
+        fx, fy = to_wheel_frame(totals[:, TOTAL_FX], totals[:, TOTAL_FY],
+                                structure[:, PLATE_YAW])
         summed = totals.sum(axis=0)
-        if not (math.isfinite(float(summed[:TOTAL_WEAR_MASS + 1].sum()))
-                and math.isfinite(float(structure[-1].sum()))):
-            raise FloatingPointError(
-                f"non-finite brush forces or carcass state under vx = {vx:.3g} m/s, "
-                f"vy = {vy:.3g} m/s, spin = {spin:.3g} rad/s, camber = {camber:.3g} rad, "
-                f"Fz = {fz:.0f} N")
-        # forces in the wheel's axes: the plate may be yawed (parrt.rig.to_wheel_frame)
-        yaw = structure[:, PLATE_YAW]
-        cos_yaw, sin_yaw = np.cos(yaw), np.sin(yaw)
-        fx_plate, fy_plate = totals[:, TOTAL_FX], totals[:, TOTAL_FY]
-        fx_mean = float(fx_plate @ cos_yaw - fy_plate @ sin_yaw) / n_steps
-        fy_mean = float(fx_plate @ sin_yaw + fy_plate @ cos_yaw) / n_steps
-        c, s = float(cos_yaw[-1]), float(sin_yaw[-1])
-        fx_end, fy_end = float(fx_plate[-1]), float(fy_plate[-1])
         mean = summed / n_steps
         mean[TOTAL_WEAR_MASS] = summed[TOTAL_WEAR_MASS]
-        return (mean, fx_mean, fy_mean, fx_end * c - fy_end * s,
-                fx_end * s + fy_end * c, float(totals[-1, TOTAL_MZ]))
-
-    def rolling_radius(self, fz: float) -> float:
-        """:meth:`parrt.model.TyreModel.rolling_radius` at load ``fz`` [N], in [m]."""
-        return self.free_radius - self.radius_per_load * fz
-
-    def tyre_steps(self, fz: float, spin: float, dt: float) -> int:
-        """Steps of the tyre in ``dt`` [s]: the fewest whose length is at most the tyre's own
-        step (:func:`parrt.rig.time_step`: half a pitch of belt travel, at most
-        ``MAX_STEP``) at load ``fz`` [N] and spin ``spin`` [rad/s]."""
-        radius = self.rolling_radius(fz)
-        rolling = abs(spin) * radius
-        largest = MAX_STEP / STEPS_PER_PITCH if rolling <= 0.0 else min(
-            radius * self.pitch_angle / (STEPS_PER_PITCH * rolling), MAX_STEP)
-        return max(int(math.ceil(dt / largest - 1e-9)), 1)
+        return (mean, float(fx.mean()), float(fy.mean()), float(fx[-1]), float(fy[-1]),
+                float(totals[-1, TOTAL_MZ]))
 
     def spin_slope(self, fz: float, vx: float, dt: float) -> float:
         """``dFx / d omega`` of the tyre over a step ``dt`` [N s/rad].
@@ -185,7 +131,7 @@ class WheelTyre:
         the test rig's step response (0.24 / 0.36 / 0.46 m against 0.21 / 0.34 / 0.51 m at
         2.5 / 4.5 / 6.5 kN).
         """
-        footprint_fz = max(LOAD_STEP * round(fz / LOAD_STEP), LOAD_STEP)
+        footprint_fz = footprint_load(fz)
         if footprint_fz not in self._slopes:
             model = self.model
             stiffness = slip_stiffness_estimate(model, footprint_fz)
@@ -366,7 +312,7 @@ def run_coupled(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence[s
     pitch, rows
         Brush grid override; default the tyre's own.
     spin_implicit
-        Linearly implicit wheel spin in the brush tyre's Fx (:meth:`BrushTyres.spin_slope`).
+        Linearly implicit wheel spin in the brush tyre's Fx (:meth:`WheelTyre.spin_slope`).
     progress
         ``progress(stage, done, total)`` as for :func:`scenarios.pipeline.run_scenario`:
         ``("coupled", percent of the path, 100)``.
@@ -387,8 +333,8 @@ def run_coupled(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence[s
     from vehicle.datasets import to_dataset
     from vehicle.simulation import run_external
 
-    _check_wheels(wheels)
-    path, findings = _prepared_path(pieces, echo)
+    check_wheels(wheels)
+    path, findings = prepared_path(pieces, echo)
     settings = pieces["settings"]
     dt = settings["time_step"] if time_step is None else float(time_step)
     tyres = BrushTyres(tyre, chunk, dt, pitch=pitch, rows=rows, spin_implicit=spin_implicit)
@@ -436,89 +382,14 @@ def run_coupled(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence[s
     return PipelineRun(vehicle_run, tyre_runs, states, summary)
 
 
-def run_two_stage(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence[str],
-                  chunk: float, *, until: float | None = None, pitch: float | None = None,
-                  rows: int | None = None,
-                  progress: Callable[[str, int, int], None] | None = None,
-                  echo: Callable[[str], None] | None = None) -> PipelineRun:
-    """The two-stage chain on the same inputs, for comparison with :func:`run_coupled`: the
-    car on table tyres, then each wheel's hub history (up to ``until`` [s]) on the brush tyre
-    (:func:`parrt.simulate.simulate_history`, Fx tracked), one wheel after the other on this
-    core. Parameters as :func:`run_coupled`."""
-    from parrt import __version__
-    from parrt.simulate import simulate_history
-    from vehicle.datasets import to_dataset
-    from vehicle.simulation import run
-
-    _check_wheels(wheels)
-    path, findings = _prepared_path(pieces, echo)
-    start = _time.perf_counter()
-    drive = run(path, pieces["vehicle"], pieces["tyre"], pieces["driver"], pieces["settings"],
-                findings=findings)
-    vehicle_run = to_dataset(drive, scenario=pieces["text"], scenario_hash=pieces["hash"],
-                             version=__version__)
-    if until is not None:
-        vehicle_run = vehicle_run.sel(time=slice(None, until + 1e-9))
-    tyre_runs, states = [], []
-    for k, wheel in enumerate(wheels):
-        model = TyreModel(tyre, pitch=pitch, rows=rows)
-        history = HubHistory.from_vehicle_run(vehicle_run, wheel)
-        data, state = simulate_history(model, history, chunk=chunk)
-        tyre_runs.append(data)
-        states.append(state)
-        if progress is not None:
-            progress("tyres", k + 1, len(wheels))
-    wall = _time.perf_counter() - start
-    simulated = float(vehicle_run["time"].values[-1] - vehicle_run["time"].values[0])
-    summary = {
-        "lap_time_s": round(drive.lap_time, 2),
-        "nominal_lap_time_s": round(path.nominal_lap_time, 2),
-        "sections_not_drivable": [f.section for f in findings],
-        "real_time_factor": simulated / wall,
-        "wall_s": wall,
-        "simulated_s": simulated,
-    }
-    return PipelineRun(vehicle_run, tyre_runs, states, summary)
-
-
-def agreement(coupled: PipelineRun, two_stage: PipelineRun,
-              wheels: Sequence[str]) -> dict[str, dict[str, float]]:
-    """Coupled against two-stage, per wheel: ratios of the lost mass and of the RMS of the
-    brush tyre's Fx and Fy (its chunk means over each run), and of the RMS hub forces of the
-    two vehicle runs (the brush tyres' against the table's).
-
-    Returns ``{wheel: {"mass": m_c / m_t, "rms_fx": ..., "rms_fy": ..., "vehicle_rms_fx":
-    ..., "vehicle_rms_fy": ..., "mass_coupled_kg": ..., "mass_two_stage_kg": ...}}``.
-    """
-    def rms(values: np.ndarray) -> float:
-        return float(np.sqrt(np.mean(np.square(values))))
-
-    out = {}
-    for k, wheel in enumerate(wheels):
-        mass_c = float(coupled.states[k].wear_mass.sum())
-        mass_t = float(two_stage.states[k].wear_mass.sum())
-        a, b = coupled.tyre_runs[k], two_stage.tyre_runs[k]
-        va = coupled.vehicle_run.sel(wheel=wheel)
-        vb = two_stage.vehicle_run.sel(wheel=wheel)
-        out[wheel] = {
-            "mass": mass_c / mass_t if mass_t > 0.0 else float("nan"),
-            "rms_fx": rms(a["Fx"].values) / rms(b["Fx"].values),
-            "rms_fy": rms(a["Fy"].values) / rms(b["Fy"].values),
-            "vehicle_rms_fx": rms(va["Fx"].values) / rms(vb["Fx"].values),
-            "vehicle_rms_fy": rms(va["Fy"].values) / rms(vb["Fy"].values),
-            "mass_coupled_kg": mass_c,
-            "mass_two_stage_kg": mass_t,
-        }
-    return out
-
-
-def _check_wheels(wheels: Sequence[str]) -> None:
+def check_wheels(wheels: Sequence[str]) -> None:
+    """Raise ``ValueError`` on a wheel name that is not one of ``vehicle.simulation.WHEELS``."""
     unknown = [w for w in wheels if w not in WHEELS]
     if unknown:
         raise ValueError(f"unknown wheels {unknown}: expected some of {', '.join(WHEELS)}")
 
 
-def _prepared_path(pieces: dict[str, Any], echo: Callable[[str], None] | None):
+def prepared_path(pieces: dict[str, Any], echo: Callable[[str], None] | None):
     """The sampled path with the drivable target, and the sections the car cannot follow
     (reported through ``echo``, as ``parrt drive`` does)."""
     import sys

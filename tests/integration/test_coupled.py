@@ -12,13 +12,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from parrt.kernels import PLATE_YAW, RING_CAMBER, TOTAL_FX, TOTAL_FY, TOTAL_MZ, TOTAL_WEAR_MASS
-from parrt.model import TyreModel
 from parrt.parameters import load_tyre
-from parrt.rig import RigCondition, _advance
-from parrt.simulate import LOAD_STEP
 from parrt.testrig import TableGrid, characterise
-from scenarios.coupled import BrushTyres, WheelTyre, agreement, run_coupled, run_two_stage
+from scenarios.coupled import BrushTyres, WheelTyre, run_coupled
+from scenarios.coupling_comparison import agreement, run_two_stage
 from scenarios.drive_command import load_drive_scenario
 from tests.integration.short_run import REFERENCE_TYRE, TINY_TRACK, write_run
 from vehicle import kernels as vk
@@ -230,37 +227,3 @@ def test_a_tyre_blow_up_names_the_wheel_time_and_section(drive_files, coarse_tyr
     assert error.section in ("A", "B", "C") and 0.5 < error.time < 5.0
     message = str(error)
     assert "wheel LR" in message and f"section {error.section}" in message and "t = " in message
-
-
-def test_a_wheel_step_is_the_rig_step(coarse_tyre):
-    """The coupled tyre step passes the kernel what ``parrt.rig._advance`` passes it: on the
-    load and spin grid of the stepping matrices the two give the same forces and state."""
-    model = TyreModel(coarse_tyre)
-    wheel = WheelTyre(TyreModel(coarse_tyre))
-    fz, spin, camber, vx, vy, dt = 4500.0, 60.0, -0.01, 18.2, 0.35, 1e-3
-    assert fz % LOAD_STEP == 0.0
-    wheel.advance(vx, vy, spin, camber, fz, dt)  # away from the static start
-    state = wheel.state.copy()
-    mean, _, _, fx, fy, mz = wheel.advance(vx, vy, spin, camber, fz, dt)
-    for load in (0.0, 2000.0, 7654.3):
-        assert wheel.rolling_radius(load) == pytest.approx(model.rolling_radius(load),
-                                                           rel=1e-14)
-    n_steps = wheel.tyre_steps(fz, spin, dt)
-    condition = RigCondition(float(np.hypot(vx, vy)), float(np.arctan2(vy, vx)), 0.0, camber,
-                             fz)
-    totals, structure = _advance(model, condition, state, n_steps, dt / n_steps, False,
-                                 float(state.displacement[RING_CAMBER]), footprint_fz=fz,
-                                 spin=spin)
-    np.testing.assert_allclose(state.kinematics, wheel.state.kinematics, rtol=1e-9,
-                               atol=1e-15)
-    np.testing.assert_allclose(state.displacement, wheel.state.displacement, rtol=1e-9,
-                               atol=1e-15)
-    np.testing.assert_allclose(mean[TOTAL_FX:TOTAL_MZ + 1],
-                               totals.mean(axis=0)[TOTAL_FX:TOTAL_MZ + 1], rtol=1e-8)
-    assert mean[TOTAL_WEAR_MASS] == pytest.approx(totals[:, TOTAL_WEAR_MASS].sum(), rel=1e-8)
-    yaw = structure[-1, PLATE_YAW]
-    assert fx == pytest.approx(totals[-1, TOTAL_FX] * np.cos(yaw)
-                               - totals[-1, TOTAL_FY] * np.sin(yaw), rel=1e-8)
-    assert fy == pytest.approx(totals[-1, TOTAL_FX] * np.sin(yaw)
-                               + totals[-1, TOTAL_FY] * np.cos(yaw), rel=1e-8)
-    assert mz == pytest.approx(totals[-1, TOTAL_MZ], rel=1e-8)

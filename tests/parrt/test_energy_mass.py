@@ -69,7 +69,7 @@ def test_each_brush_loses_the_wear_law_over_its_recorded_sliding_history(referen
     it entered). The energy-rate law (seed 000, eq. 13), ``rho A k_w (P/A)**a_w dt``, is summed
     with numpy over those powers, ``A`` the brush's rubber area in the patch (the grid's,
     shortened by the rolling radius over the unloaded one as the belt carries the brushes
-    through the patch, ``parrt.rig.advance_brushes``). The steps in which a brush leaves the
+    through the patch, ``parrt.stepper.advance``). The steps in which a brush leaves the
     patch are left out on both sides: its energy of that step is cleared on release.
     """
     model = TyreModel(reference_tyre, rows=4)

@@ -27,7 +27,7 @@ from parrt import kernels
 from parrt.friction import FRICTION_LAWS
 from parrt.model import TyreModel
 from parrt.parameters import load_tyre
-from parrt.rig import trailing_band
+from parrt.stepper import trailing_band
 from parrt.wear import WEAR_LAWS
 from tests.reference import kernels_numpy as twin
 from tests.reference.brush_numpy import _neighbour_sums

@@ -1,0 +1,218 @@
+"""The brush tyre's advance under held hub inputs: the one step the rig, simulation mode and
+coupled mode share.
+
+Every route that moves the tyre (the test rig, :mod:`parrt.rig`; simulation mode,
+:mod:`parrt.simulate`; the brush tyres in the vehicle loop, :mod:`scenarios.coupled`) holds
+the hub's inputs over an interval and calls :func:`advance`: the footprint at the load and the
+ring's tilt, the stepping matrices of ring and plate, and ``n`` steps of
+:func:`parrt.kernels.advance_tyre`. The pieces around it are here too, so that each is written
+once: the static start under load (:func:`start_under_load`), the tyre's own step
+(:func:`step_size`, :func:`step_count`), the footprint and spin grids on which the expensive
+pieces are reused (:func:`footprint_load`, :func:`spin_on_grid`) and the rotation of the
+contact forces from the yawed plate to the wheel (:func:`to_wheel_frame`). The rolling radius
+is :meth:`parrt.model.TyreModel.rolling_radius`.
+
+Plain functions with SI arguments: the hub's contact velocity in the wheel frame [m/s], the
+wheel spin [rad/s], the ring's inclination to the road [rad] and the load [N].
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass
+
+import numpy as np
+
+from parrt import kernels
+from parrt.kernels import N_STRUCTURE, N_TOTALS, RING_Z, TOTAL_WEAR_MASS
+from parrt.model import TyreModel, TyreState
+
+STEPS_PER_PITCH = 2  # default time resolution: two steps while a brush moves one pitch
+# the trailing band advanced together (`trailing_substeps`): two brush pitches in the patch
+TRAILING_BAND_PITCHES = 2.0
+MAX_STEP = 2e-4  # s: at low speed the structure, not the pitch, limits the step
+LOAD_STEP = 50.0  # N: footprints are solved at loads on this grid and scaled in between
+SPIN_STEP = 0.5  # rad/s: the ring's gyroscopic terms are evaluated on this grid of spin rates
+
+
+@dataclass
+class StepTimes:
+    """Where the wall time of a tyre's steps went [s]."""
+
+    brush: float = 0.0  # inside parrt.kernels.advance_tyre
+    footprints: float = 0.0  # footprint look-ups (solves when the load or tilt moved on)
+    structure: float = 0.0  # ring and plate stepping matrices
+    steps: int = 0  # vehicle steps taken (counted by the caller)
+
+
+def footprint_load(fz: float) -> float:
+    """The load [N] on the ``LOAD_STEP`` grid at which the footprint for load ``fz`` [N] is
+    solved (at least one grid step); :func:`advance` scales its pressure to ``fz``."""
+    return max(LOAD_STEP * round(fz / LOAD_STEP), LOAD_STEP)
+
+
+def spin_on_grid(spin: float) -> float:
+    """The spin rate [rad/s] on the ``SPIN_STEP`` grid nearest to ``spin`` [rad/s]: the ring's
+    gyroscopic terms change little over a step of the grid, and stepping matrices on it are
+    reused from step to step."""
+    return SPIN_STEP * round(spin / SPIN_STEP)
+
+
+def step_size(model: TyreModel, fz: float, spin: float,
+              steps_per_pitch: int = STEPS_PER_PITCH) -> float:
+    """The tyre's own step [s]: the belt moves ``1/steps_per_pitch`` of a brush pitch at the
+    rolling radius under load ``fz`` [N] and spin ``spin`` [rad/s], at most ``MAX_STEP``.
+
+    A whole number of steps per pitch makes the steady state exactly periodic in steps, so
+    averages over whole pitches carry no phase error.
+    """
+    radius = model.rolling_radius(fz)
+    rolling = abs(spin) * radius
+    if rolling <= 0.0:
+        return MAX_STEP / steps_per_pitch
+    patch_pitch = radius * 2.0 * math.pi / model.grid.n_theta
+    return min(patch_pitch / (steps_per_pitch * rolling), MAX_STEP)
+
+
+def step_count(interval: float, largest: float, *, slack: float = 1e-9) -> int:
+    """The fewest steps, at least one, into which ``interval`` [s] divides with none longer
+    than ``largest`` [s].
+
+    ``slack`` [-] is how far ``interval / largest`` may exceed a whole number before another
+    step is added: an interval that is a whole number of the largest steps up to round-off then
+    takes that number. Simulation mode passes 0 (its chunks, and the figures measured with
+    them, take one step more in that case).
+    """
+    return max(int(math.ceil(interval / largest - slack)), 1)
+
+
+def start_under_load(model: TyreModel, state: TyreState, fz: float) -> None:
+    """Put a tyre that has never carried load (ring height zero) at its static deflection
+    under load ``fz`` [N], at rest; a tyre already under load is left as it is."""
+    if state.displacement[RING_Z] != 0.0:
+        return
+    force = np.zeros(N_STRUCTURE)
+    force[RING_Z] = fz
+    state.displacement[:] = model.structure(fz, 0.0).static_deflection(force)
+
+
+def edge_band(model: TyreModel, travel: float) -> float:
+    """Width of the sub-stepped band inside each patch edge [m].
+
+    Inside an edge the friction limit rises from zero with the pressure: at a distance ``s``
+    from the edge it changes by about ``travel / s`` while the belt moves on by ``travel`` [m]
+    in a step. The band is where that exceeds ``1 / EDGE_SUBSTEPS``, ``EDGE_SUBSTEPS * travel``
+    wide, and never wider than the pressure ramp, twice the tread depth over which the tread
+    spreads the belt's edge load (:func:`parrt.footprint.taper`).
+    """
+    return min(2.0 * model.tyre.values["tread_depth"], kernels.EDGE_SUBSTEPS * abs(travel))
+
+
+def trailing_band(model: TyreModel, radius: float) -> float:
+    """Width of the trailing band that ``trailing_substeps`` advances together [m]:
+    ``TRAILING_BAND_PITCHES`` brush pitches in the patch, at the rolling radius ``radius``
+    [m]."""
+    return TRAILING_BAND_PITCHES * 2.0 * math.pi * radius / model.grid.n_theta
+
+
+def to_wheel_frame(fx_plate, fy_plate, plate_yaw):
+    """Rotate contact forces [N] from the (yawed) plate's axes to the wheel's (ISO W) axes;
+    ``plate_yaw`` [rad] is the plate's yaw relative to the hub. Scalars or arrays."""
+    cos_yaw, sin_yaw = np.cos(plate_yaw), np.sin(plate_yaw)
+    return (fx_plate * cos_yaw - fy_plate * sin_yaw, fx_plate * sin_yaw + fy_plate * cos_yaw)
+
+
+def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: float, vy: float,
+            spin: float, tilt: float, fz: float, *, footprint_fz: float | None = None,
+            structure_at: tuple[float, float] | None = None, rigid: bool = False,
+            kernel=kernels.advance_tyre, out: tuple[np.ndarray, np.ndarray] | None = None,
+            times: StepTimes | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Advance the tyre ``n_steps`` steps of ``dt`` [s] on held hub inputs.
+
+    Parameters
+    ----------
+    model, state
+        The tyre and its state (updated in place: brushes, wear, ring and plate).
+    n_steps, dt
+        Steps and step [s].
+    vx, vy
+        Contact velocity of the hub over the road in the wheel frame [m/s].
+    spin
+        Wheel spin [rad/s].
+    tilt
+        Inclination of the ring to the road [rad]: camber plus the ring's own roll. The
+        footprint follows it in steps of 1e-4 rad (0.006 deg), so that a steady run reuses it.
+    fz
+        Load [N], > 0; it sets the rolling radius and the pressure.
+    footprint_fz
+        Load the footprint is solved at [N] (:func:`footprint_load`), its pressure scaled by
+        ``fz / footprint_fz``; default ``fz``.
+    structure_at
+        ``(load [N], spin [rad/s])`` of the ring and plate stepping matrices; default ``(fz,
+        spin)``. Coupled mode puts them on the footprint and spin grids for reuse.
+    rigid
+        Hold the carcass rigid.
+    kernel
+        :func:`parrt.kernels.advance_tyre` or its numpy twin.
+    out
+        Arrays ``(n_steps, N_TOTALS)`` and ``(n_steps, N_STRUCTURE)`` to write into; default
+        new ones.
+    times
+        Where to add the wall time of the footprint, the matrices and the brush kernel.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        Brush totals per step (columns ``parrt.kernels.TOTAL_*``, forces in the plate's axes:
+        :func:`to_wheel_frame`) and ring and plate displacements per step.
+
+    Raises
+    ------
+    FloatingPointError
+        On a non-finite force, power or wear total, or carcass state.
+    """
+    footprint_fz = fz if footprint_fz is None else footprint_fz
+    structure_fz, structure_spin = (fz, spin) if structure_at is None else structure_at
+    clock = _time.perf_counter()
+    footprint = model.footprint(footprint_fz, round(tilt, 4))
+    factor = model.factor_grid(footprint)
+    between = _time.perf_counter()
+    matrices = model.stepping_matrices(structure_fz, structure_spin, dt)
+    if out is None:
+        totals, structure = np.zeros((n_steps, N_TOTALS)), np.zeros((n_steps, N_STRUCTURE))
+    else:
+        totals, structure = out
+    radius = model.rolling_radius(fz)
+    grid = model.grid
+    values = model.tyre.values
+    started = _time.perf_counter()
+    kernel(
+        n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
+        state.wear_mass, grid.y_centres, footprint.pressure, factor, footprint.x0,
+        footprint.dx, fz / footprint_fz, footprint.lead, footprint.trail, footprint.length,
+        edge_band(model, spin * radius * dt), int(values["trailing_substeps"]),
+        trailing_band(model, radius), grid.mass, grid.stiffness, grid.damping,
+        grid.area * (radius / values["unloaded_radius"]), grid.width,
+        model.coupling, model.friction_code, model.friction_params,
+        model.friction_table, model.wear_code, model.wear_params, model.rho,
+        values["land_ratio"], -footprint.x0, radius, vx, vy, spin,
+        model.camber_yaw_rate(spin, tilt), rigid, state.displacement, state.velocity,
+        state.acceleration, *matrices, totals, structure)
+    if times is not None:
+        times.footprints += between - clock
+        times.structure += started - between
+        times.brush += _time.perf_counter() - started
+    _check_finite(totals, structure, vx, vy, spin, tilt, fz)
+    return totals, structure
+
+
+def _check_finite(totals: np.ndarray, structure: np.ndarray, vx: float, vy: float, spin: float,
+                  tilt: float, fz: float) -> None:
+    bad = ~(np.isfinite(totals[:, :TOTAL_WEAR_MASS + 1]).all(axis=1)
+            & np.isfinite(structure).all(axis=1))
+    if bad.any():
+        raise FloatingPointError(
+            f"tyre model blew up at step {int(np.argmax(bad))} under vx = {vx:.3g} m/s, "
+            f"vy = {vy:.3g} m/s, spin = {spin:.3g} rad/s, tilt = {tilt:.3g} rad, "
+            f"Fz = {fz:.0f} N: reduce the time step or check the structural parameters")
