@@ -54,7 +54,7 @@ def results_of(scenario: Path, out: Path, workers: int, reuse: bool) -> xr.Datas
 
 def mirrored_scenario(folder: Path) -> Path:
     """The calm route's run scenario with every curve turning the other way."""
-    from parrt.inputs import load_yaml
+    from toolbox.inputs import load_yaml
 
     folder.mkdir(parents=True, exist_ok=True)
     drive_file = ROUTE.parent / str(load_yaml(ROUTE)["drive"])

@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT))
 
 import numpy as np  # noqa: E402
 
-from parrt.inputs import load_yaml  # noqa: E402
+from toolbox.inputs import load_yaml  # noqa: E402
 from tracks import Section, Track, load_track  # noqa: E402
 from vehicle import capability as cap  # noqa: E402
 from vehicle import kernels as vk  # noqa: E402

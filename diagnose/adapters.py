@@ -20,7 +20,7 @@ from diagnose.column_map import ColumnMap, Entry, assemble, parse_column_map
 from diagnose.mdf import load_mdf
 from diagnose.recording import Recording, load_netcdf, read_netcdf
 from diagnose.units import to_si
-from parrt.inputs import (
+from toolbox.inputs import (
     InputError,
     closest,
 )

@@ -12,8 +12,8 @@ import math
 from dataclasses import dataclass
 
 from diagnose.units import SI_UNIT
-from parrt.inputs import closest
-from parrt.registry import Registry
+from toolbox.inputs import closest
+from toolbox.registry import Registry
 
 #: Wheel labels in schema order.
 WHEELS: tuple[str, ...] = ("LF", "RF", "LR", "RR")

@@ -23,7 +23,7 @@ import numpy as np
 import xarray as xr
 
 from diagnose.channels import COORDINATES, WHEELS, spec, wheel_suggestions
-from parrt.inputs import (
+from toolbox.inputs import (
     InputError,
     as_float,
     check_keys,

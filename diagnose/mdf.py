@@ -17,7 +17,7 @@ from diagnose.channels import COORDINATES, TIME, TIME_WHEEL, WHEELS, all_channel
 from diagnose.column_map import ColumnMap, Entry, assemble, parse_column_map
 from diagnose.recording import Recording, RecordingWarning
 from diagnose.units import to_si
-from parrt.inputs import (
+from toolbox.inputs import (
     InputError,
     as_float,
     closest,

@@ -16,8 +16,8 @@ import xarray as xr
 
 from diagnose.channels import spec
 from diagnose.validate import normalise
-from parrt.files import atomic_output
-from parrt.inputs import InputError, closest
+from toolbox.files import atomic_output
+from toolbox.inputs import InputError, closest
 
 
 class RecordingWarning(UserWarning):

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from parrt.inputs import InputError, closest
+from toolbox.inputs import InputError, closest
 
 G0 = 9.80665  # standard gravity [m/s2] (CGPM 1901), the "g" of accelerometers
 _MPH = 0.44704  # 1 mile per hour [m/s] (international mile, exact)

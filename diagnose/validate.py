@@ -22,7 +22,7 @@ from diagnose.channels import (
     wheel_suggestions,
 )
 from diagnose.units import to_si
-from parrt.inputs import InputError
+from toolbox.inputs import InputError
 
 CONVENTIONS = "CF-1.10"
 #: Plausible steering ratios (hand-wheel over road-wheel angle) [-].

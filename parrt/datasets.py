@@ -11,8 +11,8 @@ import numpy as np
 import xarray as xr
 
 from parrt import __version__
-from parrt.files import write_netcdf
 from parrt.parameters import TyreParameters
+from toolbox.files import write_netcdf
 
 AXIS_SYSTEM = ("ISO 8855 (x forward, y left, z up); forces of the road on the tyre at the "
                "contact centre")

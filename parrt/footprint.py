@@ -12,14 +12,19 @@ import functools
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.optimize import brentq
 
-from parrt.inputs import InputError
 from parrt.laws import Law
-from parrt.parameters import PAPER_002, Parameter, TyreParameters
-from parrt.registry import Registry
+from parrt.sources import PAPER_002
+from toolbox.inputs import InputError
+from toolbox.parameter import Parameter
+from toolbox.registry import Registry
+
+if TYPE_CHECKING:  # annotations only: the parameters import the law registries
+    from parrt.parameters import TyreParameters
 
 FOOTPRINT_MODELS: Registry[type[Law]] = Registry("footprint model")
 

@@ -9,13 +9,18 @@ evaluated inside the numba kernels (:func:`parrt.kernels.friction_coefficient`).
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from parrt.kernels import friction_coefficient, static_friction
 from parrt.laws import Law
-from parrt.parameters import PAPER_002, LawChoice, Parameter
-from parrt.registry import Registry
+from parrt.sources import PAPER_002
+from toolbox.parameter import Parameter
+from toolbox.registry import Registry
+
+if TYPE_CHECKING:  # annotations only: the parameters import the law registries
+    from parrt.parameters import LawChoice
 
 FRICTION_LAWS: Registry[type[Law]] = Registry("friction law")
 

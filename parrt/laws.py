@@ -6,7 +6,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from parrt.parameters import Parameter
+from toolbox.parameter import Parameter
 
 
 class Law:

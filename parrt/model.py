@@ -16,11 +16,11 @@ from parrt import kernels
 from parrt.footprint import FOOTPRINT_MODELS, Footprint, Foundation, roll_stiffness, solve_footprint
 from parrt.friction import FRICTION_LAWS
 from parrt.grid import BrushGrid, build_grid, coupling_ratios
-from parrt.inputs import InputError
 from parrt.kernels import N_KINEMATICS, N_STRUCTURE, OUT, UX, UY, VX, VY
 from parrt.parameters import TyreParameters
 from parrt.ring import Structure, build_structure, scaled_elements, vertical_stiffness
 from parrt.wear import WEAR_LAWS
+from toolbox.inputs import InputError
 
 
 @dataclass

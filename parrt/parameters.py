@@ -7,7 +7,8 @@ and every value must lie within its bounds. The 20 parameters of Table 1 of Brag
 ``tan_delta``...), so sweeps and tables speak the paper's language.
 
 Swappable physics (friction law, wear law, footprint model) are chosen by name in their own YAML
-sections; each registry entry declares its own parameters with the same :class:`Parameter` type.
+sections; each registry entry declares its own parameters with the same
+:class:`toolbox.parameter.Parameter` type.
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from parrt.inputs import (
+from parrt.sources import PAPER_002
+from toolbox.inputs import (
     InputError,
     as_float,
     check_keys,
@@ -29,49 +31,7 @@ from parrt.inputs import (
     read_text,
     require_mapping,
 )
-
-PAPER_002 = ("Braghin, Cheli, Melzi, Resta (2006), Tyre wear model: validation and sensitivity "
-             "analysis")
-
-
-@dataclass(frozen=True)
-class Parameter:
-    """Declaration of one physical parameter.
-
-    Parameters
-    ----------
-    name
-        Symbol used in YAML, sweeps and tables.
-    unit
-        UDUNITS string (``"N m-1"``, ``"kg m-3"``, ``"1"`` for dimensionless).
-    lower, upper
-        Inclusive validity bounds.
-    description
-        What the parameter is, in one line.
-    source
-        Where the symbol and its meaning come from.
-    group
-        Section of the tyre file the parameter belongs to.
-    """
-
-    name: str
-    unit: str
-    lower: float
-    upper: float
-    description: str
-    source: str
-    group: str = ""
-
-    def check(self, value: float, *, file: str | Path | None = None, key: str | None = None,
-              line: int | None = None) -> float:
-        """Return ``value`` or raise naming the parameter and its bounds."""
-        if not (self.lower <= value <= self.upper):
-            unit = "" if self.unit == "1" else f" {self.unit}"
-            raise InputError(
-                f"{self.name} = {value:g}{unit} is outside its bounds",
-                file=file, key=key or self.name, line=line,
-                expected=f"{self.lower:g} <= {self.name} <= {self.upper:g}{unit}")
-        return value
+from toolbox.parameter import Parameter
 
 
 def _p(group: str, name: str, unit: str, lower: float, upper: float, description: str,
@@ -224,7 +184,7 @@ class TyreParameters:
         try:
             return self.values[symbol]
         except KeyError:
-            from parrt.inputs import closest
+            from toolbox.inputs import closest
 
             raise InputError(f"unknown tyre parameter '{symbol}'",
                              suggestions=closest(symbol, self.values)) from None
@@ -233,7 +193,7 @@ class TyreParameters:
         """Return a copy with core parameters changed; unknown names and bad values raise."""
         for symbol, value in changes.items():
             if symbol not in PARAMETERS:
-                from parrt.inputs import closest
+                from toolbox.inputs import closest
 
                 raise InputError(f"unknown tyre parameter '{symbol}'",
                                  suggestions=closest(symbol, PARAMETERS))

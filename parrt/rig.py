@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from parrt import kernels, stepper
-from parrt.inputs import InputError
 from parrt.kernels import (
     N_STRUCTURE,
     PLATE_X,
@@ -41,6 +40,7 @@ from parrt.kernels import (
 )
 from parrt.model import TyreModel, TyreState
 from parrt.stepper import STEPS_PER_PITCH, start_under_load, step_size, to_wheel_frame
+from toolbox.inputs import InputError
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,6 @@ import numpy as np
 import xarray as xr
 
 from parrt.datasets import global_attributes
-from parrt.inputs import InputError
 from parrt.kernels import (
     N_TOTALS,
     PLATE_YAW,
@@ -40,6 +39,7 @@ from parrt.stepper import (
     step_size,
     to_wheel_frame,
 )
+from toolbox.inputs import InputError
 
 SLIP_LIMIT = 0.95  # |slip ratio| the force tracking may command
 TRACKING_TIME = 0.02  # s: time constant of the force tracking

@@ -8,8 +8,9 @@ Each entry turns a brush's frictional power, normal force and sliding speed into
 from __future__ import annotations
 
 from parrt.laws import Law
-from parrt.parameters import PAPER_002, Parameter
-from parrt.registry import Registry
+from parrt.sources import PAPER_002
+from toolbox.parameter import Parameter
+from toolbox.registry import Registry
 
 WEAR_LAWS: Registry[type[Law]] = Registry("wear law")
 

@@ -9,7 +9,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from parrt.parameters import PARAMETERS as TYRE_PARAMETERS
-from parrt.parameters import TABLE1_SYMBOLS, Parameter
+from parrt.parameters import TABLE1_SYMBOLS
+from toolbox.parameter import Parameter
 
 
 def registries() -> dict[str, object]:

@@ -12,9 +12,9 @@ from typing import Any
 
 import typer
 
-from parrt.inputs import load_yaml
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers
+from toolbox.inputs import load_yaml
 
 #: Core-seconds of one test-rig characterisation of a new tyre at the reference grid (5 mm x
 #: 20 rows): 39 s on one worker (benchmarks/chain_cost.py, the sweep case).
@@ -123,7 +123,7 @@ def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
     text, seconds, lap = _drive_plan(drive)
     lines.append((text, seconds))
     if tyre_file is None:
-        from parrt.inputs import InputError
+        from toolbox.inputs import InputError
 
         raise InputError("the wear run needs the tyre's parameters, not only its table",
                          file=file, key="tyre", expected="tyre: TYRE.yaml here or in the "

@@ -1,6 +1,6 @@
 """The ``parrt`` command line.
 
-Input errors (:class:`parrt.inputs.InputError`) end with a one-line message on stderr and exit
+Input errors (:class:`toolbox.inputs.InputError`) end with a one-line message on stderr and exit
 code 2; numerical blow-ups with exit code 3; an interrupt (Ctrl-C) with 130. Sub-commands live
 in their own modules and register themselves on :data:`app`.
 """
@@ -11,7 +11,7 @@ import sys
 
 import typer
 
-from parrt.inputs import InputError
+from toolbox.inputs import InputError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="parrt: rigid-ring brush tyre model for tyre wear prediction.")

@@ -28,10 +28,10 @@ from typing import Any
 
 import typer
 
-from parrt.files import check_output_directory
-from parrt.inputs import InputError, check_keys, key_line, load_yaml, mapping_line, read_text
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, StageProgress, default_workers
+from toolbox.files import check_output_directory
+from toolbox.inputs import InputError, check_keys, key_line, load_yaml, mapping_line, read_text
 
 SCENARIO_KEYS = ("name", "description", "vehicle", "track", "tyre", "tyre_table", "driver",
                  "simulation")

@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import xarray as xr
 
-from parrt.inputs import InputError, as_float, check_keys, key_line, mapping_line
+from toolbox.inputs import InputError, as_float, check_keys, key_line, mapping_line
 from wearmaps.mileage import PROFILE_FEEDBACK, MileagePlan, long_mileage
 
 if TYPE_CHECKING:

@@ -28,8 +28,11 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from parrt.files import atomic_output, compressed_encoding
-from parrt.inputs import (
+from parrt.parameters import INTEGER_PARAMETERS, load_tyre, read_parameter
+from scenarios.mileage_run import load_mileage
+from scenarios.run_modes import COUPLING, LapRun, Progress, WheelPool
+from toolbox.files import atomic_output, compressed_encoding
+from toolbox.inputs import (
     InputError,
     as_float,
     check_keys,
@@ -38,9 +41,6 @@ from parrt.inputs import (
     load_yaml,
     read_text,
 )
-from parrt.parameters import INTEGER_PARAMETERS, load_tyre, read_parameter
-from scenarios.mileage_run import load_mileage
-from scenarios.run_modes import COUPLING, LapRun, Progress, WheelPool
 from wearmaps.datasets import WHEELS
 
 SCENARIO_KEYS = ("name", "drive", "tyre", "wheels", "chunk", "coupling", "grid", "mileage",

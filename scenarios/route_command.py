@@ -27,9 +27,9 @@ from typing import Any
 import numpy as np
 import typer
 
-from parrt.inputs import InputError, closest
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers
+from toolbox.inputs import InputError, closest
 
 CHANNELS = ("time", "v", "ax", "ay")
 ALIASES = {"speed": "v"}
@@ -174,7 +174,7 @@ def read_route(file: str | Path, *, workers: int = 1) -> dict[str, np.ndarray]:
     if suffix in (".nc", ".nc4", ".cdf"):
         return read_netcdf_route(file)
     if suffix in (".yaml", ".yml"):
-        from parrt.inputs import load_yaml
+        from toolbox.inputs import load_yaml
 
         data = load_yaml(file)
         if isinstance(data, dict) and "sections" in data:
@@ -244,7 +244,7 @@ def wear_map_command(
         output: Path = typer.Option(..., "-o", "--output", help="the map file to write"),
 ) -> None:
     """Build a wear-rate map over (ax, ay, v) from simulated manoeuvres (results.nc files)."""
-    from parrt.files import check_output_directory, write_netcdf
+    from toolbox.files import check_output_directory, write_netcdf
     from wearmaps.datasets import wear_map_dataset
 
     check_output_directory(Path(output).parent)
@@ -278,7 +278,7 @@ def route_command(
     from rich.markup import escape
     from rich.table import Table
 
-    from parrt.files import check_output_directory, write_netcdf
+    from toolbox.files import check_output_directory, write_netcdf
     from wearmaps.datasets import route_dataset
 
     check_output_directory(output)

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import typer
 
-from parrt.files import check_output_directory
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, StageProgress, default_workers
+from toolbox.files import check_output_directory
 
 
 @app.command("run")

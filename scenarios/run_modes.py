@@ -18,7 +18,7 @@ import xarray as xr
 
 from parrt.parameters import load_tyre
 from parrt.processes import worker_pool
-from parrt.registry import Registry
+from toolbox.registry import Registry
 
 Progress = Callable[[str, int, int], None]
 

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import typer
 
-from parrt.files import atomic_output, check_output_directory
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers, interactive
+from toolbox.files import atomic_output, check_output_directory
 
 #: Column headings of the side-by-side table for a reader.
 DISPLAY = {"wear_change_minus25_pct": "ours, -25 %", "wear_change_plus25_pct": "ours, +25 %",
@@ -38,7 +38,7 @@ def _csv(table, path: Path) -> Path:
 
 def sweep_outputs(sweep, combined, out: Path) -> dict:
     """Tables, plots and the report of a finished sweep; the figures the terminal prints."""
-    from parrt.files import write_netcdf
+    from toolbox.files import write_netcdf
     from wearmaps.sensitivity import (
         morris_indices,
         morris_plot,

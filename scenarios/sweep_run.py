@@ -26,8 +26,8 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from parrt.files import write_netcdf
 from scenarios.sweep_schema import Case, Sweep, case_digest, case_files
+from toolbox.files import write_netcdf
 
 #: Channels whose peak and RMS the sweep keeps per wheel: results variable, name, unit.
 CHANNELS = (("tyre_Fx", "Fx", "N"), ("tyre_Fy", "Fy", "N"),
@@ -155,7 +155,7 @@ def open_executor(workers: int, scheduler: str | None) -> tuple[Any, Callable[[]
         try:
             from distributed import Client
         except ImportError:
-            from parrt.inputs import InputError
+            from toolbox.inputs import InputError
 
             raise InputError("a Dask scheduler needs the distributed package", key="--scheduler",
                              expected='pip install "parrt[cluster]"') from None

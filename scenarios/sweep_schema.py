@@ -26,8 +26,9 @@ from typing import Any
 
 from ruamel.yaml import YAML
 
-from parrt.inputs import InputError, as_float, check_keys, closest, key_line, load_yaml
-from parrt.parameters import TABLE1_SYMBOLS, Parameter
+from parrt.parameters import TABLE1_SYMBOLS
+from toolbox.inputs import InputError, as_float, check_keys, closest, key_line, load_yaml
+from toolbox.parameter import Parameter
 
 SWEEP_KEYS = ("parameters", "factors", "modes", "morris")
 MODES = {"redrive": "the virtual tyre re-characterised on the rig, the car re-driven on its "

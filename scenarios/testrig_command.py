@@ -10,10 +10,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 import typer
 
-from parrt.files import atomic_output, check_output_directory
-from parrt.inputs import InputError
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers, progress_bar
+from toolbox.files import atomic_output, check_output_directory
+from toolbox.inputs import InputError
 
 if TYPE_CHECKING:
     import xarray as xr

@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from parrt.inputs import (
+from toolbox.inputs import (
     InputError,
     check_keys,
     closest,

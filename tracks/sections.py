@@ -16,7 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from parrt.registry import Registry
+from toolbox.registry import Registry
 from tracks import geometry
 from tracks.units import format_speed
 

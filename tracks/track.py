@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from parrt.inputs import InputError
+from toolbox.inputs import InputError
 from tracks import path as _path
 from tracks import speed as _speed
 from tracks.sections import SECTION_KINDS, Problem, Section, section_problems

@@ -11,7 +11,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from parrt.inputs import InputError, closest
+from toolbox.inputs import InputError, closest
 
 #: Accepted speed units and their factor to m/s (UDUNITS spellings too, as in output attributes).
 SPEED_UNITS: dict[str, float] = {

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from parrt.files import write_netcdf
+from toolbox.files import write_netcdf
 from vehicle import kernels as vk
 from vehicle.simulation import WHEELS, DriveRun
 

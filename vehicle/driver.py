@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from parrt.parameters import Parameter
+from toolbox.parameter import Parameter
 from vehicle import kernels as vk
 from vehicle.schema import read_group
 
@@ -125,7 +125,7 @@ class SimulationSettings:
         values = read_group(data, SIMULATION_PARAMETERS, file=file, section=section)
         ratio = values["output_step"] / values["time_step"]
         if ratio < 1.0 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
-            from parrt.inputs import InputError, key_line
+            from toolbox.inputs import InputError, key_line
 
             raise InputError(f"output_step {values['output_step']:g} s is not a whole multiple "
                              f"of time_step {values['time_step']:g} s", file=file,

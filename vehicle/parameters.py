@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from parrt.inputs import InputError, key_line, load_yaml, read_text
-from parrt.parameters import Parameter
+from toolbox.inputs import InputError, key_line, load_yaml, read_text
+from toolbox.parameter import Parameter
 from vehicle import kernels as vk
 from vehicle.schema import read_groups
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from parrt.files import atomic_output
+from toolbox.files import atomic_output
 from vehicle.metrics import KMH, section_metrics
 
 

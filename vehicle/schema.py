@@ -10,8 +10,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from parrt.inputs import as_float, check_keys, key_line, require_mapping
-from parrt.parameters import Parameter
+from toolbox.inputs import as_float, check_keys, key_line, require_mapping
+from toolbox.parameter import Parameter
 
 
 def read_group(data: Mapping[str, Any], declared: Sequence[Parameter], *,

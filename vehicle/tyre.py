@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from parrt.inputs import InputError
+from toolbox.inputs import InputError
 from vehicle import kernels
 
 DIMS = ("slip_ratio", "slip_angle", "fz", "camber")

@@ -17,8 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from parrt.inputs import InputError
-from parrt.registry import Registry
+from toolbox.inputs import InputError
+from toolbox.registry import Registry
 from wearmaps import maps
 
 

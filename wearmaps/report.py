@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from parrt.files import atomic_output
+from toolbox.files import atomic_output
 
 
 def _pyplot():

@@ -10,8 +10,8 @@ import pytest
 import xarray as xr
 
 from diagnose import MAX_NAN_FRACTION, Recording, RecordingWarning, load_recording
-from parrt.inputs import InputError
 from tests.diagnose.datasets import vehicle_dataset
+from toolbox.inputs import InputError
 
 MAP = {"time": {"column": "t", "unit": "s"}, "vx": {"column": "v_x", "unit": "km/h"}}
 

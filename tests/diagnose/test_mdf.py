@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from diagnose import load_recording
-from parrt.inputs import InputError
+from toolbox.inputs import InputError
 
 asammdf = pytest.importorskip("asammdf", reason="asammdf not installed: the MDF4 adapter is "
                               "the optional extra parrt[mdf]")

@@ -10,8 +10,8 @@ import pytest
 import xarray as xr
 
 from diagnose import Recording, load_recording
-from parrt.inputs import InputError
 from tests.diagnose.datasets import vehicle_dataset
+from toolbox.inputs import InputError
 
 
 def test_round_trip_netcdf_keeps_values_and_cf_attributes(tmp_path):

@@ -9,7 +9,7 @@ import pytest
 
 from diagnose.channels import WHEELS, all_channels, spec
 from diagnose.units import SI_UNIT, UNITS, to_si
-from parrt.inputs import InputError
+from toolbox.inputs import InputError
 
 
 @pytest.mark.parametrize(("value", "unit", "quantity", "expected"), [

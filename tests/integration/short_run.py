@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from parrt.inputs import load_yaml
 from tests.vehicle.synthetic_table import make_table
+from toolbox.inputs import load_yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 REFERENCE_TYRE = ROOT / "scenarios" / "tyres" / "reference_195_65_R15.yaml"

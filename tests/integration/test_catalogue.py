@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from parrt.files import write_netcdf
 from scenarios.catalogue import parameter_reference, registries
 from scenarios.cli import main
+from toolbox.files import write_netcdf
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -10,7 +10,7 @@ import sys
 import time
 from pathlib import Path
 
-from parrt.files import atomic_output
+from toolbox.files import atomic_output
 
 ROOT = Path(__file__).resolve().parents[2]
 

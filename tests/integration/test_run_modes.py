@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from parrt.inputs import InputError
 from scenarios.cli import main
 from scenarios.pipeline import load_run_scenario, run_scenario
 from scenarios.run_modes import COUPLING
 from tests.integration.short_run import ROOT, TINY_TRACK, write_run
+from toolbox.inputs import InputError
 
 COARSE_GRID = "grid:\n  pitch: 0.02\n  rows: 4\n"
 REFRESHED = ("mileage:\n  distance: 150000\n  interval: 50000\n  feedback: footprint\n"

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from parrt.inputs import load_yaml
 from scenarios.cli import main
 from tests.integration.short_run import REFERENCE_TYRE, write_run
+from toolbox.inputs import load_yaml
 
 
 @pytest.fixture(scope="module")

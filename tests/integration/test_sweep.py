@@ -21,12 +21,12 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from parrt.inputs import InputError
 from scenarios.cli import main
 from scenarios.pipeline import run_scenario
 from scenarios.sweep_run import combine, run_sweep
 from scenarios.sweep_schema import load_sweep
 from tests.integration.short_run import ROOT, TINY_TRACK, write_run
+from toolbox.inputs import InputError
 from wearmaps.sensitivity import morris_indices, oat_changes, rank_agreement
 
 SWEEP = ("grid:\n  pitch: 0.02\n  rows: 4\n"

@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from parrt.inputs import InputError
 from parrt.parameters import load_tyre
 from parrt.rig import RigCondition
 from scenarios.cli import main
+from toolbox.inputs import InputError
 
 from .conftest import REFERENCE_TYRE
 

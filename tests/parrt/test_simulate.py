@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from parrt.inputs import InputError
 from parrt.model import TyreModel
 from parrt.rig import RigCondition, steady_state
 from parrt.simulate import HubHistory, simulate_history
+from toolbox.inputs import InputError
 
 ALPHA = math.radians(2.0)
 

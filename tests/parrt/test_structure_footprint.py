@@ -207,8 +207,8 @@ def test_external_pressure_map_is_read_and_scaled(reference_tyre, tmp_path):
 def test_worn_model_uses_its_profile_and_validates_it(reference_tyre):
     """A TyreModel built worn solves its footprints on the worn profile by default, has
     shorter (stiffer, lighter) blocks, and refuses a profile of the wrong shape or depth."""
-    from parrt.inputs import InputError
     from parrt.model import TyreModel
+    from toolbox.inputs import InputError
 
     new = TyreModel(reference_tyre, pitch=0.01, rows=8)
     y = new.grid.y_centres

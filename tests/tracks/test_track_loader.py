@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from parrt.inputs import InputError
+from toolbox.inputs import InputError
 from tracks import Section, Track, load_track, parse_speed, track_from_dict
 
 GOOD = """\

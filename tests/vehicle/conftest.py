@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from parrt.inputs import load_yaml
 from tests.vehicle.synthetic_table import make_table
+from toolbox.inputs import load_yaml
 from tracks import Section, Track, load_track
 from vehicle.driver import DriverParameters, SimulationSettings
 from vehicle.parameters import load_vehicle

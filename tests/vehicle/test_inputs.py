@@ -7,8 +7,8 @@ import re
 import numpy as np
 import pytest
 
-from parrt.inputs import InputError, load_yaml
 from tests.vehicle.conftest import SCENARIO_FILE, VEHICLE_FILE, drive, straight_curve
+from toolbox.inputs import InputError, load_yaml
 from vehicle.driver import DriverParameters
 from vehicle.feasibility import check
 from vehicle.parameters import GROUPS, PARAMETERS, VehicleParameters, load_vehicle

@@ -7,9 +7,9 @@ import pytest
 from scipy.interpolate import PchipInterpolator
 from scipy.optimize import minimize_scalar
 
-from parrt.inputs import InputError
 from parrt.testrig import TableGrid
 from tests.vehicle import synthetic_table as st
+from toolbox.inputs import InputError
 from vehicle import kernels as vk
 from vehicle.tyre import TableTyre
 

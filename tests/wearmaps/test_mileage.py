@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from parrt.inputs import InputError
+from toolbox.inputs import InputError
 from wearmaps.mileage import PROFILE_FEEDBACK, MileagePlan, long_mileage
 
 RHO = 1150.0

@@ -104,7 +104,7 @@ def check_output_directory(path: str | Path, *, option: str = "--output") -> Pat
         Naming the option, when ``path`` is an existing file, lies under a file, or neither it
         nor the folder it would be created in can be written.
     """
-    from parrt.inputs import InputError
+    from toolbox.inputs import InputError
 
     path = Path(path)
     expected = "a directory that exists or can be created, and can be written"

@@ -9,7 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from typing import Generic, TypeVar
 
-from parrt.inputs import InputError, closest
+from toolbox.inputs import InputError, closest
 
 T = TypeVar("T")
 
