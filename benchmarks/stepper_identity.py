@@ -129,8 +129,8 @@ def compare(new: dict[str, np.ndarray], old_file: Path) -> None:
             continue
         diff = np.abs(a.astype(float) - b.astype(float))
         scale = np.max(np.abs(b.astype(float)))
-        print(f"{name}: max |difference| {diff.max():.3g} (relative to the largest value "
-              f"{diff.max() / scale if scale > 0 else float('nan'):.3g})")
+        relative = diff.max() / scale if scale > 0 else float("nan")
+        print(f"{name}: max |difference| {diff.max():.3g}, {relative:.3g} of the largest value")
     print(f"RESULT identical={identical} different={different}")
 
 
