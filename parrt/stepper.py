@@ -209,10 +209,13 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
 
 def _check_finite(totals: np.ndarray, structure: np.ndarray, vx: float, vy: float, spin: float,
                   tilt: float, fz: float) -> None:
+    # a sum is finite only if every term is: one reduction each on the path every step takes
+    if (math.isfinite(float(totals[:, :TOTAL_WEAR_MASS + 1].sum()))
+            and math.isfinite(float(structure.sum()))):
+        return
     bad = ~(np.isfinite(totals[:, :TOTAL_WEAR_MASS + 1]).all(axis=1)
             & np.isfinite(structure).all(axis=1))
-    if bad.any():
-        raise FloatingPointError(
-            f"tyre model blew up at step {int(np.argmax(bad))} under vx = {vx:.3g} m/s, "
-            f"vy = {vy:.3g} m/s, spin = {spin:.3g} rad/s, tilt = {tilt:.3g} rad, "
-            f"Fz = {fz:.0f} N: reduce the time step or check the structural parameters")
+    raise FloatingPointError(
+        f"tyre model blew up at step {int(np.argmax(bad))} under vx = {vx:.3g} m/s, "
+        f"vy = {vy:.3g} m/s, spin = {spin:.3g} rad/s, tilt = {tilt:.3g} rad, "
+        f"Fz = {fz:.0f} N: reduce the time step or check the structural parameters")

@@ -114,8 +114,9 @@ class WheelTyre:
         summed = totals.sum(axis=0)
         mean = summed / n_steps
         mean[TOTAL_WEAR_MASS] = summed[TOTAL_WEAR_MASS]
-        return (mean, float(fx.mean()), float(fy.mean()), float(fx[-1]), float(fy[-1]),
-                float(totals[-1, TOTAL_MZ]))
+        # sum over n rather than mean(): the same value, and this runs four times a vehicle step
+        return (mean, float(fx.sum()) / n_steps, float(fy.sum()) / n_steps, float(fx[-1]),
+                float(fy[-1]), float(totals[-1, TOTAL_MZ]))
 
     def spin_slope(self, fz: float, vx: float, dt: float) -> float:
         """``dFx / d omega`` of the tyre over a step ``dt`` [N s/rad].
