@@ -29,7 +29,7 @@ from parrt.kernels import TOTAL_CONTACT  # noqa: E402
 from parrt.model import TyreModel  # noqa: E402
 from parrt.parameters import load_tyre  # noqa: E402
 from parrt.rig import RigCondition, simulate, steady_state, time_step  # noqa: E402
-from tests.reference.structure_numpy import advance_tyre as numpy_advance  # noqa: E402
+from tests.reference.loop_numpy import advance_tyre as numpy_advance  # noqa: E402
 
 
 def measure(model, condition, duration, kernel=None):

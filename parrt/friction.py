@@ -3,7 +3,7 @@
 Each entry gives the sliding friction coefficient ``mu_d(p, v)`` as a function of the local
 contact pressure ``p`` [Pa] and sliding speed ``v`` [m/s]; its static limit ``mu_s(p)`` is the
 value at ``v -> 0+``, except for ``coulomb`` which declares both. The formulas themselves are
-evaluated inside the numba kernels (:func:`parrt.kernels.friction_coefficient`).
+evaluated inside the numba kernels (:mod:`parrt.kernels.friction`, which declares the codes).
 """
 
 from __future__ import annotations
@@ -12,14 +12,20 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from parrt.kernels import friction_coefficient, static_friction
+from parrt.kernels.friction import (
+    COULOMB,
+    HUEMER,
+    NO_FRICTION,
+    SAVKOOR,
+    friction_coefficient,
+    static_friction,
+)
 from parrt.laws import Law
 from parrt.parameters import PAPER_002, LawChoice, Parameter
 from parrt.registry import Registry
 
 FRICTION_LAWS: Registry[type[Law]] = Registry("friction law")
 
-SAVKOOR, HUEMER, COULOMB, NONE = 1, 2, 3, 0
 _HUEMER_SOURCE = ("Hartung, Kaliske et al., energy-rate wear with Huemer friction, "
                   "seed 000, eq. 10 and Table 5")
 
@@ -28,7 +34,7 @@ _HUEMER_SOURCE = ("Hartung, Kaliske et al., energy-rate wear with Huemer frictio
 class NoFriction(Law):
     """Frictionless road: the tread transmits no tangential force (mu = 0)."""
 
-    code = NONE
+    code = NO_FRICTION
     source = "switch"
 
 

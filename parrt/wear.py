@@ -1,12 +1,21 @@
 """Wear laws of the tread: the ``wear`` slot.
 
 Each entry turns a brush's frictional power, normal force and sliding speed into lost mass
-(:func:`parrt.kernels.wear_mass_increment`). The worn depth of the rubber follows from mass as
+(:func:`parrt.kernels.wear.wear_mass_increment`, where the codes are declared). The worn depth
+of the rubber follows from mass as
 ``h = m / (rho A_cell)`` with the brush's rubber area (:func:`wearmaps.maps.rubber_depth`).
 """
 
 from __future__ import annotations
 
+from parrt.kernels.wear import (
+    ARCHARD,
+    ENERGY_RATE,
+    ENERGY_RATE_EVOLUTION,
+    NO_WEAR,
+    POWER_LAW,
+    POWER_LAW_SLIDING_DISTANCE,
+)
 from parrt.laws import Law
 from parrt.parameters import PAPER_002, Parameter
 from parrt.registry import Registry
@@ -54,7 +63,7 @@ def _power_law_parameters() -> tuple[Parameter, ...]:
 class NoWear(Law):
     """No wear: the tread loses no mass."""
 
-    code = 0
+    code = NO_WEAR
     source = "switch"
 
 
@@ -68,7 +77,7 @@ class PowerLaw(Law):
     wear then depends on its row's contact length as well as on its own state.
     """
 
-    code = 1
+    code = POWER_LAW
     source = _POWER_LAW
     parameters = _power_law_parameters()
 
@@ -91,7 +100,7 @@ class PowerLawSlidingDistance(PowerLaw):
     (``benchmarks/wear_law_readings.py``): its constants belong to a grid.
     """
 
-    code = 2
+    code = POWER_LAW_SLIDING_DISTANCE
     source = _POWER_LAW + " (sliding speed magnitude in place of v_x)"
 
 
@@ -104,7 +113,7 @@ class EnergyRate(Law):
     converges. The reference tyre's law.
     """
 
-    code = 3
+    code = ENERGY_RATE
     source = _SEED_000
     parameters = (
         Parameter("k_w", "m s-1 (W m-2)-a_w", 0.0, 1.0, "wear-rate intensity", _SEED_000),
@@ -134,7 +143,7 @@ class EnergyRateEvolution(Law):
     the range Table 4's short-distance tests allow, 0.23 to 13 mm2, and the 2 mm2 taken.
     """
 
-    code = 4
+    code = ENERGY_RATE_EVOLUTION
     source = _SEED_000
     parameters = (
         *EnergyRate.parameters,
@@ -151,7 +160,7 @@ class EnergyRateEvolution(Law):
 class Archard(Law):
     """Archard wear: depth rate ``k p v_s`` of the local pressure and sliding speed."""
 
-    code = 5
+    code = ARCHARD
     source = "Archard; seeds 001 and 003 (dh/dt = k p v_s)"
     # from a thermoplastic on steel (seed 003: 4.78e-15) to rubber on an abrasive surface
     # (seed 000's constants near a_w = 1: about 4e-11)

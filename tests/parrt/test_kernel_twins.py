@@ -31,7 +31,7 @@ from parrt.rig import trailing_band
 from parrt.wear import WEAR_LAWS
 from tests.reference import kernels_numpy as twin
 from tests.reference.brush_numpy import _neighbour_sums
-from tests.reference.friction_numpy import SOLVE_STEP_TOLERANCE
+from tests.reference.solve_numpy import SOLVE_STEP_TOLERANCE
 from tests.reference.wear_numpy import FORMER_POWER_LAW_CONSTANTS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -161,18 +161,14 @@ def scalar_map(function, *arrays):
 
 
 def test_twin_constants_are_the_documented_kernel_constants():
-    """The twins' layouts (state, totals, structure) and table range equal the kernels'."""
-    names = ["UX", "UY", "VX", "VY", "N_KINEMATICS", "OUT", "IN", "EDGE_SUBSTEPS", "N_TOTALS",
-             "TOTAL_FX", "TOTAL_FY", "TOTAL_MZ", "TOTAL_FZ", "TOTAL_MX", "TOTAL_FRICTION_POWER",
-             "TOTAL_DAMPING_POWER", "TOTAL_EXIT_ENERGY", "TOTAL_WEAR_MASS", "TOTAL_SLIDING",
-             "TOTAL_CONTACT", "TOTAL_INPUT_POWER", "TOTAL_NUMERICAL_POWER", "N_STRUCTURE",
-             "RING_X", "RING_Y", "RING_Z", "RING_CAMBER", "RING_TORSION", "RING_YAW",
-             "PLATE_X", "PLATE_Y", "PLATE_YAW", "TABLE_LOG_SPEED_MIN", "TABLE_LOG_SPEED_MAX",
+    """The numerical constants the twins declare for themselves (edge sub-steps, table range,
+    solve tolerances, pressure floor) equal the kernels'. (The array slots and law codes are
+    not twinned: both import them from where they are declared.)"""
+    names = ["EDGE_SUBSTEPS", "TABLE_LOG_SPEED_MIN", "TABLE_LOG_SPEED_MAX",
              "TABLE_LOG_SPEED_STEP", "SOLVE_MAX_ITERATIONS", "SOLVE_STEP_TOLERANCE",
-             "BRACKET_LOG_WIDTH"]
+             "BRACKET_LOG_WIDTH", "PRESSURE_FLOOR"]
     for name in names:
         assert getattr(twin, name) == getattr(kernels, name), name
-    assert twin.PRESSURE_FLOOR == kernels._PRESSURE_FLOOR
 
 
 # --------------------------------------------------------------------------------------------

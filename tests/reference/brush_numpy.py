@@ -1,4 +1,4 @@
-"""Pure-numpy twin of the brush layer of :mod:`parrt.kernels`, from its documented algorithm.
+"""Pure-numpy twin of the brush layer, :mod:`parrt.kernels.brush`, from its documented algorithm.
 
 One step of the brushes in the patch window (``brush_layer_step``), vectorised over window
 entries and rows. Per brush, as documented:
@@ -39,21 +39,36 @@ from __future__ import annotations
 
 import numpy as np
 
-from tests.reference.friction_numpy import sliding_speed, static_coefficient
+from parrt.kernels.layout import (
+    IN,
+    N_TOTALS,
+    OUT,
+    TOTAL_CONTACT,
+    TOTAL_DAMPING_POWER,
+    TOTAL_EXIT_ENERGY,
+    TOTAL_FRICTION_POWER,
+    TOTAL_FX,
+    TOTAL_FY,
+    TOTAL_FZ,
+    TOTAL_INPUT_POWER,
+    TOTAL_MX,
+    TOTAL_MZ,
+    TOTAL_NUMERICAL_POWER,
+    TOTAL_SLIDING,
+    TOTAL_WEAR_MASS,
+    UX,
+    UY,
+    VX,
+    VY,
+)
+from tests.reference.friction_numpy import static_coefficient
+from tests.reference.neighbours_numpy import in_band
+from tests.reference.solve_numpy import sliding_speed
 from tests.reference.wear_numpy import wear_mass_increment
 
-UX, UY, VX, VY = 0, 1, 2, 3
-N_KINEMATICS = 4
-OUT, IN = 0, 1
 EDGE_SUBSTEPS = 2
 ENTRY_MIN_FRACTION = 1e-3
 """An entering brush is advanced for at least this fraction of its sub-step."""
-
-TOTAL_FX, TOTAL_FY, TOTAL_MZ, TOTAL_FZ, TOTAL_MX = 0, 1, 2, 3, 4
-TOTAL_FRICTION_POWER, TOTAL_DAMPING_POWER, TOTAL_EXIT_ENERGY = 5, 6, 7
-TOTAL_WEAR_MASS, TOTAL_SLIDING, TOTAL_CONTACT, TOTAL_INPUT_POWER = 8, 9, 10, 11
-TOTAL_NUMERICAL_POWER = 12
-N_TOTALS = 13
 
 
 def nominal_pressure(pressure_grid: np.ndarray, grid_x0: float, grid_dx: float,
@@ -140,29 +155,6 @@ def _neighbour_sums(start: np.ndarray, theta_index: np.ndarray, n_theta: int
         present = other >= 0
         around[present] += start[other[present]]
     return around, across, count
-
-
-def in_band(member_x, trail, member_travel: float, band_width: float) -> np.ndarray:
-    """Window x rows: whether each brush is in the trailing band (as `kernels.layer_step`)."""
-    x = np.asarray(member_x, dtype=np.float64)[:, None]
-    return (trail - member_travel < x) & (x < trail + band_width)
-
-
-def neighbour_prediction(kinematics, flags, theta_index, x_mid, y_position, slip_x, slip_y,
-                         yaw_rate, ahead_band, ahead_out, member_x, trail_edge, member_travel,
-                         band_width) -> np.ndarray:
-    """Twin of :func:`parrt.kernels.neighbour_prediction`, returned (window x rows x 2)."""
-    kin = kinematics[theta_index].astype(np.float64)
-    flag = flags[theta_index]
-    n_w, n_y = kin.shape[:2]
-    trail = np.broadcast_to(np.asarray(trail_edge, dtype=np.float64)[None, :], (n_w, n_y))
-    ahead = np.where(in_band(member_x, trail, member_travel, band_width), ahead_band,
-                     ahead_out)[..., None]
-    base = np.stack([np.broadcast_to(slip_x - yaw_rate * np.asarray(y_position)[None, :],
-                                     (n_w, n_y)),
-                     np.broadcast_to(slip_y + yaw_rate * np.asarray(x_mid)[:, None],
-                                     (n_w, n_y))], axis=-1)
-    return np.where((flag != OUT)[..., None], kin[..., :2] + ahead * (kin[..., 2:] - base), 0.0)
 
 
 def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,

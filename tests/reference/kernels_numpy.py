@@ -2,23 +2,40 @@
 
 The twins are written from the kernels' documented physics and algorithms, with numpy array
 operations (loops only over time steps, sub-steps and Newton iterations), and are compared with
-the kernels in ``tests/parrt/test_kernel_twins.py``:
+the kernels in ``tests/parrt/test_kernel_twins.py``. One twin module per kernel module:
 
-* friction laws, their table and the sliding-speed solve: :mod:`tests.reference.friction_numpy`;
-* wear laws: :mod:`tests.reference.wear_numpy`;
-* the brush layer (pressure interpolation, release, one step of the window):
-  :mod:`tests.reference.brush_numpy`;
-* the Newmark step and the time loop: :mod:`tests.reference.structure_numpy`.
+* friction laws and their table (:mod:`parrt.kernels.friction`):
+  :mod:`tests.reference.friction_numpy`;
+* the sliding-speed solve (:mod:`parrt.kernels.solve`): :mod:`tests.reference.solve_numpy`;
+* wear laws (:mod:`parrt.kernels.wear`): :mod:`tests.reference.wear_numpy`;
+* the neighbours' predictor (:mod:`parrt.kernels.neighbours`):
+  :mod:`tests.reference.neighbours_numpy`;
+* the brush layer (:mod:`parrt.kernels.brush`): :mod:`tests.reference.brush_numpy`;
+* the Newmark step (:mod:`parrt.kernels.structure`): :mod:`tests.reference.structure_numpy`;
+* the time loop (:mod:`parrt.kernels.loop`): :mod:`tests.reference.loop_numpy`.
+
+The array slots and law codes are not twinned: kernels and twins import them from
+:mod:`parrt.kernels.layout`, :mod:`parrt.kernels.friction` and :mod:`parrt.kernels.wear`,
+where they are declared once.
 """
 
 from __future__ import annotations
 
-from tests.reference.brush_numpy import (
-    EDGE_SUBSTEPS,
+from parrt.kernels.layout import (
     IN,
     N_KINEMATICS,
+    N_STRUCTURE,
     N_TOTALS,
     OUT,
+    PLATE_X,
+    PLATE_Y,
+    PLATE_YAW,
+    RING_CAMBER,
+    RING_TORSION,
+    RING_X,
+    RING_Y,
+    RING_YAW,
+    RING_Z,
     TOTAL_CONTACT,
     TOTAL_DAMPING_POWER,
     TOTAL_EXIT_ENERGY,
@@ -36,16 +53,16 @@ from tests.reference.brush_numpy import (
     UY,
     VX,
     VY,
+)
+from tests.reference.brush_numpy import (
+    EDGE_SUBSTEPS,
     brush_layer_step,
     nominal_pressure,
     release_brush,
     release_energy,
 )
 from tests.reference.friction_numpy import (
-    BRACKET_LOG_WIDTH,
     PRESSURE_FLOOR,
-    SOLVE_MAX_ITERATIONS,
-    SOLVE_STEP_TOLERANCE,
     TABLE_LOG_SPEED_MAX,
     TABLE_LOG_SPEED_MIN,
     TABLE_LOG_SPEED_STEP,
@@ -54,26 +71,20 @@ from tests.reference.friction_numpy import (
     log_speed_coefficient,
     pressure_factor,
     pressure_factor_grid,
-    sliding_speed,
     speed_coefficient,
     static_coefficient,
     static_friction,
     tabulated_coefficient,
 )
-from tests.reference.structure_numpy import (
-    N_STRUCTURE,
-    PLATE_X,
-    PLATE_Y,
-    PLATE_YAW,
-    RING_CAMBER,
-    RING_TORSION,
-    RING_X,
-    RING_Y,
-    RING_YAW,
-    RING_Z,
-    advance_tyre,
-    newmark_step,
+from tests.reference.loop_numpy import advance_tyre
+from tests.reference.neighbours_numpy import in_band, neighbour_prediction
+from tests.reference.solve_numpy import (
+    BRACKET_LOG_WIDTH,
+    SOLVE_MAX_ITERATIONS,
+    SOLVE_STEP_TOLERANCE,
+    sliding_speed,
 )
+from tests.reference.structure_numpy import newmark_step
 from tests.reference.wear_numpy import wear_mass_increment
 
 __all__ = [
@@ -84,9 +95,9 @@ __all__ = [
     "TOTAL_CONTACT", "TOTAL_DAMPING_POWER", "TOTAL_EXIT_ENERGY", "TOTAL_FRICTION_POWER",
     "TOTAL_FX", "TOTAL_FY", "TOTAL_FZ", "TOTAL_INPUT_POWER", "TOTAL_MX", "TOTAL_MZ",
     "TOTAL_NUMERICAL_POWER", "TOTAL_SLIDING", "TOTAL_WEAR_MASS", "UX", "UY", "VX", "VY",
-    "advance_tyre", "brush_layer_step", "friction_coefficient", "friction_table",
-    "log_speed_coefficient", "newmark_step", "nominal_pressure", "pressure_factor",
-    "pressure_factor_grid", "release_brush", "release_energy", "sliding_speed",
-    "speed_coefficient", "static_coefficient", "static_friction", "tabulated_coefficient",
-    "wear_mass_increment",
+    "advance_tyre", "brush_layer_step", "friction_coefficient", "friction_table", "in_band",
+    "log_speed_coefficient", "neighbour_prediction", "newmark_step", "nominal_pressure",
+    "pressure_factor", "pressure_factor_grid", "release_brush", "release_energy",
+    "sliding_speed", "speed_coefficient", "static_coefficient", "static_friction",
+    "tabulated_coefficient", "wear_mass_increment",
 ]

@@ -1,4 +1,4 @@
-"""Pure-numpy twin of :func:`parrt.kernels.wear_mass_increment`, from the documented wear laws.
+"""Pure-numpy twin of the wear kernel, :mod:`parrt.kernels.wear`, from the documented wear laws.
 
 With ``w = P_f / A`` the frictional power density of a brush of rubber area ``A`` and width
 ``b`` over a step ``dt``:
@@ -14,16 +14,41 @@ With ``w = P_f / A`` the frictional power density of a brush of rubber area ``A`
   nodal area it refers to;
 * 5 ``archard``: ``rho k F_n s dt`` (depth rate ``k p s`` over the rubber area);
 * 0 ``none``, and every law where the brush does no frictional work: 0.
+
+The codes are those :mod:`parrt.kernels.wear` declares; an unknown code raises.
+:data:`EXAMPLES` holds a documented parameter set of every law, by code, for the tests that go
+through all of them.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-NO_WEAR, POWER_LAW, POWER_LAW_SLIDING, ENERGY_RATE, ENERGY_RATE_EVOLUTION, ARCHARD = range(6)
+from parrt.kernels.wear import (
+    ARCHARD,
+    ENERGY_RATE,
+    ENERGY_RATE_EVOLUTION,
+    NO_WEAR,
+    POWER_LAW,
+    POWER_LAW_SLIDING_DISTANCE,
+)
+
 # seed 002's power law at the constants the reference tyre first had (docs/tyre.md, Wear): the
 # constants the power-law readings are compared with
 FORMER_POWER_LAW_CONSTANTS = {"k_1": 1.5e-10, "k_2": 1.25}
+# seed 000's Table 6 in SI (k_w 7.783e-5 mm2/N with w in N/(mm s); E_w0 2.879 N mm) with the
+# reference nodal area of parrt.wear.SEED_000_EVOLUTION
+_ENERGY_RATE = {"k_w": 1e-3 * 1e-3 ** 1.1017 * 7.783e-5, "a_w": 1.1017}
+EXAMPLES = {
+    NO_WEAR: {},
+    POWER_LAW: FORMER_POWER_LAW_CONSTANTS,
+    POWER_LAW_SLIDING_DISTANCE: FORMER_POWER_LAW_CONSTANTS,
+    ENERGY_RATE: _ENERGY_RATE,
+    ENERGY_RATE_EVOLUTION: {**_ENERGY_RATE, "E_w0": 2.879e-3, "A_node": 2e-6, "p_w": 0.03},
+    # of the order of seed 000's constants near a_w = 1 (parrt.wear.Archard)
+    ARCHARD: {"k": 2e-13},
+}
+"""Parameter values of every wear law, by code, for the tests."""
 
 
 def wear_mass_increment(code: int, params: np.ndarray, friction_power, normal_force, area,
@@ -34,7 +59,7 @@ def wear_mass_increment(code: int, params: np.ndarray, friction_power, normal_fo
     Parameters
     ----------
     code : int
-        Wear law, 0 to 5 (see the module docstring).
+        Wear law (see the module docstring); an unknown code raises.
     params : numpy.ndarray
         Packed law parameters (k_1, k_2 | k_w, a_w[, E_w0, A_node, p_w] | k).
     friction_power : array_like
@@ -61,13 +86,13 @@ def wear_mass_increment(code: int, params: np.ndarray, friction_power, normal_fo
         friction_power, normal_force, area, width, speed, covered_rate, pass_energy, dt)))
     power, normal_force, area, width, speed, covered_rate, pass_energy, dt = arrays
     working = power > 0.0
-    if code == NO_WEAR or code > ARCHARD:
+    if code == NO_WEAR:
         return np.zeros(power.shape)
     # evaluate the power density only where it is positive (no 0**k or negative bases)
     density = np.where(working, power, 1.0) / area
     if code == POWER_LAW:
         mass = params[0] * density ** params[1] * (width * covered_rate * dt)
-    elif code == POWER_LAW_SLIDING:
+    elif code == POWER_LAW_SLIDING_DISTANCE:
         mass = params[0] * density ** params[1] * (width * speed * dt)
     elif code == ENERGY_RATE:
         mass = rho * area * params[0] * density ** params[1] * dt
@@ -76,6 +101,8 @@ def wear_mass_increment(code: int, params: np.ndarray, friction_power, normal_fo
         evolution = np.tanh((pass_energy / area) / (e_w0 / node_area)
                             * (0.5 * np.log((2.0 - p_w) / p_w)))
         mass = rho * area * k_w * density ** a_w * evolution * dt
-    else:
+    elif code == ARCHARD:
         mass = rho * params[0] * normal_force * speed * dt
+    else:
+        raise ValueError(f"unknown wear law code {code}")
     return np.where(working, mass, 0.0)

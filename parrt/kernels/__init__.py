@@ -1,0 +1,160 @@
+"""numba kernels of the tyre, one module per piece of physics.
+
+Arrays and scalars in, arrays out; no Python objects. Each kernel module has a pure-numpy twin
+of the same name in ``tests/reference/`` (``friction`` and ``friction_numpy``, ...) that the
+tests compare against. Honest IEEE arithmetic (no fastmath): the sliding speed near stick is a
+difference of nearly equal numbers.
+
+* :mod:`~parrt.kernels.layout`: slots of the brush state, the per-step totals, the structural
+  state and the work arrays (plain Python);
+* :mod:`~parrt.kernels.friction`: friction law codes and formulas, pressure factor, speed table;
+* :mod:`~parrt.kernels.solve`: the sliding-speed solve;
+* :mod:`~parrt.kernels.wear`: wear law codes and formulas;
+* :mod:`~parrt.kernels.neighbours`: the neighbour coupling's predictor;
+* :mod:`~parrt.kernels.brush`: one step of the brush layer;
+* :mod:`~parrt.kernels.structure`: the ring and plate's Newmark step;
+* :mod:`~parrt.kernels.loop`: the time loop on imposed hub motion.
+
+Every name is re-exported here, so ``from parrt import kernels; kernels.advance_tyre(...)``
+works as it did when the kernels were one module.
+
+Conventions: ISO 8855 axes at the contact centre (x forward, y left, z up); forces are those of
+the road on the tyre; SI units throughout.
+"""
+
+from __future__ import annotations
+
+from parrt.kernels.brush import (
+    EDGE_SUBSTEPS,
+    brush_layer_step,
+    end_velocity,
+    layer_step,
+    layer_work,
+    nominal_pressure,
+    release_brush,
+    row_values,
+)
+from parrt.kernels.friction import (
+    COULOMB,
+    FRICTION_CODES,
+    HUEMER,
+    LN10,
+    NO_FRICTION,
+    PRESSURE_FLOOR,
+    SAVKOOR,
+    TABLE_LOG_SPEED_MAX,
+    TABLE_LOG_SPEED_MIN,
+    TABLE_LOG_SPEED_STEP,
+    friction_coefficient,
+    friction_table,
+    log_speed_shape,
+    pressure_factor,
+    pressure_factor_grid,
+    speed_coefficient,
+    speed_independent,
+    static_coefficient,
+    static_friction,
+    tabulated_coefficient,
+)
+from parrt.kernels.layout import (
+    IN,
+    N_KINEMATICS,
+    N_STRUCTURE,
+    N_TOTALS,
+    OUT,
+    PLATE_X,
+    PLATE_Y,
+    PLATE_YAW,
+    RING_CAMBER,
+    RING_TORSION,
+    RING_X,
+    RING_Y,
+    RING_YAW,
+    RING_Z,
+    S_ADMITTANCE,
+    S_BASE_Y,
+    S_DRIVE,
+    S_DRIVE_X,
+    S_DRIVE_Y,
+    S_FACTOR,
+    S_GUESS,
+    S_H,
+    S_NORMAL,
+    S_UX,
+    S_UY,
+    S_VX,
+    S_VY,
+    S_X,
+    SLIDE_FIELDS,
+    SOLVE_WORK_FIELDS,
+    TOTAL_CONTACT,
+    TOTAL_DAMPING_POWER,
+    TOTAL_EXIT_ENERGY,
+    TOTAL_FRICTION_POWER,
+    TOTAL_FX,
+    TOTAL_FY,
+    TOTAL_FZ,
+    TOTAL_INPUT_POWER,
+    TOTAL_MX,
+    TOTAL_MZ,
+    TOTAL_NUMERICAL_POWER,
+    TOTAL_SLIDING,
+    TOTAL_WEAR_MASS,
+    UX,
+    UY,
+    VX,
+    VY,
+    W_BELL,
+    W_BRACKETED,
+    W_HI,
+    W_ITERATE,
+    W_LO,
+    W_MU,
+    W_SPEED,
+    W_TOP,
+    W_Z,
+)
+from parrt.kernels.loop import advance_tyre, band_step
+from parrt.kernels.neighbours import mid_step_neighbours, neighbour_prediction
+from parrt.kernels.solve import (
+    BRACKET_LOG_WIDTH,
+    SOLVE_MAX_ITERATIONS,
+    SOLVE_STEP_TOLERANCE,
+    creep_limited,
+    sliding_speed,
+    solve_sliding_batch,
+    solve_sliding_speed,
+)
+from parrt.kernels.structure import newmark_step
+from parrt.kernels.wear import (
+    ARCHARD,
+    ENERGY_RATE,
+    ENERGY_RATE_EVOLUTION,
+    NO_WEAR,
+    POWER_LAW,
+    POWER_LAW_SLIDING_DISTANCE,
+    WEAR_CODES,
+    wear_mass_increment,
+)
+
+__all__ = [
+    "ARCHARD", "BRACKET_LOG_WIDTH", "COULOMB", "EDGE_SUBSTEPS", "ENERGY_RATE",
+    "ENERGY_RATE_EVOLUTION", "FRICTION_CODES", "HUEMER", "IN", "LN10", "NO_FRICTION", "NO_WEAR",
+    "N_KINEMATICS", "N_STRUCTURE", "N_TOTALS", "OUT", "PLATE_X", "PLATE_Y", "PLATE_YAW",
+    "POWER_LAW", "POWER_LAW_SLIDING_DISTANCE", "PRESSURE_FLOOR", "RING_CAMBER", "RING_TORSION",
+    "RING_X", "RING_Y", "RING_YAW", "RING_Z", "SAVKOOR", "SLIDE_FIELDS", "SOLVE_MAX_ITERATIONS",
+    "SOLVE_STEP_TOLERANCE", "SOLVE_WORK_FIELDS", "S_ADMITTANCE", "S_BASE_Y", "S_DRIVE",
+    "S_DRIVE_X", "S_DRIVE_Y", "S_FACTOR", "S_GUESS", "S_H", "S_NORMAL", "S_UX", "S_UY", "S_VX",
+    "S_VY", "S_X", "TABLE_LOG_SPEED_MAX", "TABLE_LOG_SPEED_MIN", "TABLE_LOG_SPEED_STEP",
+    "TOTAL_CONTACT", "TOTAL_DAMPING_POWER", "TOTAL_EXIT_ENERGY", "TOTAL_FRICTION_POWER",
+    "TOTAL_FX", "TOTAL_FY", "TOTAL_FZ", "TOTAL_INPUT_POWER", "TOTAL_MX", "TOTAL_MZ",
+    "TOTAL_NUMERICAL_POWER", "TOTAL_SLIDING", "TOTAL_WEAR_MASS", "UX", "UY", "VX", "VY",
+    "WEAR_CODES", "W_BELL", "W_BRACKETED", "W_HI", "W_ITERATE", "W_LO", "W_MU", "W_SPEED",
+    "W_TOP", "W_Z", "advance_tyre", "band_step", "brush_layer_step", "creep_limited",
+    "end_velocity", "friction_coefficient", "friction_table", "layer_step", "layer_work",
+    "log_speed_shape", "mid_step_neighbours", "neighbour_prediction", "newmark_step",
+    "nominal_pressure", "pressure_factor", "pressure_factor_grid", "release_brush",
+    "row_values", "sliding_speed", "solve_sliding_batch", "solve_sliding_speed",
+    "speed_coefficient", "speed_independent", "static_coefficient", "static_friction",
+    "tabulated_coefficient", "wear_mass_increment",
+]

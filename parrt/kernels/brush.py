@@ -1,0 +1,578 @@
+"""numba kernels of the brush layer: one step of the brushes in the patch window.
+
+Conventions: ISO 8855 axes at the contact centre (x forward, y left, z up); forces are those of
+the road on the tyre; SI units throughout. Twin: ``tests/reference/brush_numpy.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from parrt.kernels.friction import (
+    log_speed_shape,
+    static_coefficient,
+)
+from parrt.kernels.layout import (
+    IN,
+    N_KINEMATICS,
+    OUT,
+    S_ADMITTANCE,
+    S_BASE_Y,
+    S_DRIVE,
+    S_DRIVE_X,
+    S_DRIVE_Y,
+    S_FACTOR,
+    S_GUESS,
+    S_H,
+    S_NORMAL,
+    S_UX,
+    S_UY,
+    S_VX,
+    S_VY,
+    S_X,
+    SLIDE_FIELDS,
+    SOLVE_WORK_FIELDS,
+    TOTAL_CONTACT,
+    TOTAL_DAMPING_POWER,
+    TOTAL_EXIT_ENERGY,
+    TOTAL_FRICTION_POWER,
+    TOTAL_FX,
+    TOTAL_FY,
+    TOTAL_FZ,
+    TOTAL_INPUT_POWER,
+    TOTAL_MX,
+    TOTAL_MZ,
+    TOTAL_NUMERICAL_POWER,
+    TOTAL_SLIDING,
+    TOTAL_WEAR_MASS,
+    UX,
+    UY,
+    VX,
+    VY,
+    W_MU,
+    W_SPEED,
+)
+from parrt.kernels.neighbours import (
+    mid_step_neighbours,
+)
+from parrt.kernels.solve import (
+    solve_sliding_batch,
+    solve_sliding_speed,
+)
+from parrt.kernels.wear import (
+    wear_mass_increment,
+)
+
+# the patch edges, where the pressure changes fastest, are sub-stepped this many times
+EDGE_SUBSTEPS = 2
+
+
+@njit(cache=True, error_model="numpy")
+def release_brush(kinematics, flags, pass_energy, i, j, k, mass, base_x, base_y):
+    """Take a brush out of the patch; return its elastic and vibration energy [J].
+
+    The released tip rings down on its own damper after exit, so this energy is dissipated.
+    """
+    ux = kinematics[i, j, UX]
+    uy = kinematics[i, j, UY]
+    rx = kinematics[i, j, VX] - base_x
+    ry = kinematics[i, j, VY] - base_y
+    energy = 0.5 * k * (ux * ux + uy * uy) + 0.5 * mass * (rx * rx + ry * ry)
+    for q in range(N_KINEMATICS):
+        kinematics[i, j, q] = 0.0
+    pass_energy[i, j] = 0.0
+    flags[i, j] = OUT
+    return energy
+
+
+@njit(cache=True, error_model="numpy")
+def end_velocity(sticks, step_vx, step_vy, start_vx, start_vy, base_x, base_y, mass):
+    """Tip velocity at the end of a step [m/s] and the kinetic energy the update loses [J].
+
+    A sticking tip ends at rest (its inertia by backward Euler: it loses ``m|v0|^2/2``). A
+    sliding one moves at the mean of its start and end velocities through the step (the
+    trapezoidal rule, which keeps the kinetic energy relative to the base exactly); should
+    that end velocity point against the step's, the tip has stopped within the step, and
+    it ends at rest.
+    """
+    if sticks:
+        return 0.0, 0.0, 0.5 * mass * (start_vx * start_vx + start_vy * start_vy)
+    end_vx = 2.0 * step_vx - start_vx
+    end_vy = 2.0 * step_vy - start_vy
+    if end_vx * step_vx + end_vy * step_vy > 0.0:
+        return end_vx, end_vy, 0.0
+    lost = 0.5 * mass * ((end_vx - base_x) ** 2 + (end_vy - base_y) ** 2
+                         - base_x * base_x - base_y * base_y)
+    return 0.0, 0.0, lost
+
+
+@njit(cache=True, error_model="numpy")
+def row_values(pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, x, j):
+    """Footprint pressure [Pa] and friction factor [-] at abscissa x in row j, linearly
+    interpolated; zero outside the footprint grid. (The brush loop interpolates inline: a
+    call with arrays costs it reference counts; entering brushes, a few per step, use this.)"""
+    position = (x - grid_x0) / grid_dx
+    k_low = int(np.floor(position))
+    if k_low < 0 or k_low >= pressure_grid.shape[0] - 1:
+        return 0.0, 0.0
+    frac = position - k_low
+    return (pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
+                              + frac * pressure_grid[k_low + 1, j]),
+            (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[k_low + 1, j])
+
+
+@njit(cache=True, error_model="numpy")
+def nominal_pressure(pressure_grid, grid_x0, grid_dx, pressure_scale, x, j):
+    """Footprint pressure at abscissa x in row j, linearly interpolated [Pa]."""
+    position = (x - grid_x0) / grid_dx
+    k_low = int(np.floor(position))
+    if k_low < 0 or k_low >= pressure_grid.shape[0] - 1:
+        return 0.0
+    frac = position - k_low
+    return pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
+                             + frac * pressure_grid[k_low + 1, j])
+
+
+@njit(cache=True, error_model="numpy")
+def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
+                     y_position, pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale,
+                     lead_edge,
+                     trail_edge, contact_length, edge_band, mass, stiffness, damping, area,
+                     width, coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
+                     friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+                     land_ratio, old, totals):
+    """Advance every brush in the patch window by one step and sum the contact forces.
+
+    Each brush tip (modal mass, shear spring and damper to its base, springs to its neighbours;
+    a nearly critically damped oscillator whose period, about 1 ms, is only a few steps) moves
+    at one velocity through the step, found implicitly by the trapezoidal rule: its spring
+    acts with the mean of the start and end deflections, and a sliding tip's step velocity is
+    the mean of its start and end velocities. A sticking tip is at rest through the step, its
+    inertia taken by backward Euler (a tip caught by friction stops at once). Everything the
+    step's forces depend on (footprint pressure, friction limit, base velocity, lever arms) is
+    taken at the brush's position at mid-step. The update is second order in the step, stores
+    the elastic and (sliding) kinetic energy exactly, and loses only the kinetic energy of
+    tips that friction catches (:func:`end_velocity`), reported as numerical power so that
+    the energy balance closes. Neighbour coupling is implicit in the brush's own
+    deflection and explicit in its neighbours' (Jacobi), taken at mid-step as predicted from
+    the step's start, ``u + dt/2 (v - v_base)``. Brushes near the patch edges, within
+    ``edge_band`` inside a row's leading or trailing edge, are advanced in ``EDGE_SUBSTEPS``
+    sub-steps at their own positions: there the friction limit changes within a step, and at
+    the trailing edge the brushes snap back. Stick/slip is a return mapping on the friction
+    disc: with the tip stuck, the implicit update gives the force needed to stick; when that
+    exceeds ``mu_s F_n`` the brush slides with ``mu_d(p, s) F_n`` opposite the sliding
+    velocity, the speed ``s`` solving the same implicit update (:func:`sliding_speed`). A
+    brush whose mid-step position has entered the patch starts undeformed with its tip moving
+    with its base and is advanced only for the time since it crossed the edge (from the middle
+    of that time); a brush whose mid-step position has left releases its elastic and vibration
+    energy (:func:`release_brush`) and starts anew.
+
+    The brushes of a step are independent (the neighbours enter through their predicted
+    deflections), which the evaluation uses: the sliding brushes of whole steps are collected
+    and their speeds solved together (:func:`solve_sliding_batch`, the same iteration), then
+    finished; the per-row constants of a whole step's implicit update are computed once; and
+    a brush out of the patch whose positions in the step all lie beyond its row's ends is
+    skipped before any interpolation.
+
+    Parameters
+    ----------
+    kinematics : float64[n_theta, n_y, N_KINEMATICS]
+        Tip displacement relative to the base [m] and tip velocity over the road [m/s]; updated.
+    flags : int8[n_theta, n_y]
+        OUT or IN the patch; updated.
+    pass_energy, wear_mass : float64[n_theta, n_y]
+        Frictional energy of the current pass [J] and accumulated lost mass [kg]; updated.
+    theta_index : int64[n_w]
+        Circumferential indices of the brushes in the window around the patch: consecutive
+        around the belt (modulo ``n_theta``), shorter than the belt.
+    x_position : float64[n_w]
+        Their positions along the patch at the end of the step [m].
+    y_position : float64[n_y]
+        Lateral positions of the rows [m].
+    pressure_grid : float64[n_x, n_y]
+        Nominal contact pressure on the footprint grid [Pa].
+    factor_grid : float64[n_x, n_y]
+        :func:`pressure_factor_grid` of the pressure grid.
+    grid_x0, grid_dx : float
+        First abscissa and spacing of the footprint grid [m].
+    pressure_scale : float
+        Multiplies the footprint pressure (current load over footprint load) [-].
+    lead_edge, trail_edge, contact_length : float64[n_y]
+        Front and rear ends and length of each row's contact [m].
+    edge_band : float
+        Width of the sub-stepped band at each edge [m].
+    mass, stiffness, damping, area, width : float64[n_y]
+        Per-row brush modal mass [kg], shear stiffness [N/m], damping [N s/m], rubber area [m2]
+        and rubber width [m].
+    coupling : float64[2]
+        Stiffness of the spring to each neighbour around (index 0) and to each neighbour
+        across (index 1), as fractions of the brush's own shear stiffness [-]
+        (:func:`parrt.grid.coupling_ratios`).
+    slip_x, slip_y : float
+        Velocity of the belt material at the contact centre over the road [m/s].
+    yaw_rate : float
+        Yaw rate of the belt in the patch (plate yaw rate plus camber spin) [rad/s].
+    rolling_speed : float
+        Speed of the belt through the patch (positive rolling forward) [m/s].
+    travel_speed : float
+        Speed of the patch over the road [m/s].
+    dt : float
+        Step [s].
+    friction_code, wear_code : int
+        Law codes; ``friction_params``, ``wear_params`` their packed parameters.
+    friction_table : float64[:, 2]
+        :func:`friction_table` of the friction law.
+    rho, land_ratio : float
+        Tread density [kg/m3]; rubber share of the nominal area [-].
+    old : float64[n_w, n_y, 2]
+        Work array (start-of-step deflections of the window).
+    totals : float64[N_TOTALS]
+        Out: Fx, Fy, Mz, Fz, Mx about the contact centre [N, N m], frictional power, damping
+        power [W], energy released at exit [J], wear mass of the step [kg], sliding and contact
+        counts, the power the belt's motion puts into the brushes and the numerical power [W].
+    """
+    slide_index, slide, solve_work, pending = layer_work(theta_index.shape[0],
+                                                         kinematics.shape[1])
+    if coupling[0] > 0.0 or coupling[1] > 0.0:
+        mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position, slip_x,
+                            slip_y, yaw_rate, rolling_speed, dt, trail_edge,
+                            np.empty(theta_index.shape[0]))
+    layer_step(
+        kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+        pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
+        contact_length, edge_band, mass, stiffness, damping, area, width, coupling, slip_x,
+        slip_y, yaw_rate, rolling_speed, travel_speed, dt, friction_code, friction_params,
+        friction_table, wear_code, wear_params, rho, land_ratio, old, totals, slide_index,
+        slide, solve_work, pending, 0, x_position, 0.0, 0.0)
+
+
+@njit(cache=True, error_model="numpy")
+def layer_work(n_w, n_y):
+    """Work arrays of :func:`layer_step` for a window of ``n_w`` by ``n_y`` brushes."""
+    capacity = n_w * n_y
+    return (np.empty((capacity, 2), dtype=np.int64), np.empty((SLIDE_FIELDS, capacity)),
+            np.empty((SOLVE_WORK_FIELDS, capacity)), np.empty(capacity, dtype=np.int64))
+
+
+@njit(cache=True, error_model="numpy")
+def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+               pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+               trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
+               coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
+               friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+               land_ratio, old, totals, slide_index, slide, solve_work, pending, part,
+               member_x, member_travel, band_width):
+    """:func:`brush_layer_step` with its work arrays (:func:`layer_work`) given, so that a
+    time loop allocates them once.
+
+    ``part`` 0 advances every brush of the window; 1 only those outside the trailing band, 2
+    only those inside it: a brush is in the band when its position at the end of the whole
+    step, ``member_x``, lies within ``member_travel`` behind and ``band_width`` before its
+    row's trailing edge (:func:`advance_tyre` sub-steps the band). The neighbours'
+    deflections are those in ``old`` (:func:`neighbour_prediction`, by the caller)."""
+    n_y = kinematics.shape[1]
+    n_w = theta_index.shape[0]
+    coupled = coupling[0] > 0.0 or coupling[1] > 0.0
+    # per-row constants: the neighbour springs (two around, one per row beside) and the
+    # implicit update of a whole step
+    k_around_row = np.empty(n_y)
+    k_across_row = np.empty(n_y)
+    k_total_row = np.empty(n_y)
+    m_h_row = np.empty(n_y)
+    viscous_row = np.empty(n_y)
+    covered_row = np.empty(n_y)
+    for j in range(n_y):
+        k = stiffness[j]
+        k_around_row[j] = coupling[0] * k
+        k_across_row[j] = coupling[1] * k
+        k_total_row[j] = k
+        if coupled:
+            n_across = (1 if j > 0 else 0) + (1 if j < n_y - 1 else 0)
+            k_total_row[j] = k + 2 * k_around_row[j] + n_across * k_across_row[j]
+        m_h_row[j] = mass[j] / dt
+        viscous_row[j] = 0.5 * k_total_row[j] * dt + damping[j]
+        covered_row[j] = 0.0
+        if contact_length[j] > 0.0:
+            covered_row[j] = (area[j] / width[j]) * travel_speed / contact_length[j]
+    # sliding brushes of whole steps are collected and solved together (independent solves
+    # overlap in the processor), then finished
+    n_slide = 0
+    fx = 0.0
+    fy = 0.0
+    mz = 0.0
+    fz = 0.0
+    mx = 0.0
+    friction_energy = 0.0
+    damping_energy = 0.0
+    exit_energy = 0.0
+    numerical = 0.0
+    input_energy = 0.0
+    lost = 0.0
+    sliding = 0.0
+    contact = 0.0
+    travel = abs(rolling_speed) * dt
+    n_grid = pressure_grid.shape[0]
+    peak_z, bell_width = log_speed_shape(friction_code, friction_params)
+    band_low = np.inf
+    band_high = -np.inf
+    if part == 2:
+        for j in range(n_y):
+            band_low = min(band_low, trail_edge[j] - member_travel)
+            band_high = max(band_high, trail_edge[j] + band_width)
+    for w in range(n_w):
+        if part == 2 and not band_low < member_x[w] < band_high:
+            continue
+        i = theta_index[w]
+        x_end = x_position[w]
+        for j in range(n_y):
+            if part != 0:
+                in_band = (trail_edge[j] - member_travel < member_x[w]
+                           < trail_edge[j] + band_width)
+                if in_band != (part == 2):
+                    continue
+            if flags[i, j] == OUT and not (trail_edge[j] - travel < x_end
+                                           < lead_edge[j] + travel):
+                # out of the patch, and every position of this step is beyond its ends
+                continue
+            y = y_position[j]
+            k = stiffness[j]
+            # on the pressure ramps at both ends the friction limit changes within a step
+            near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
+                         or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
+            n_sub = EDGE_SUBSTEPS if near_edge else 1
+            h_sub = dt / n_sub
+            k_around = k_around_row[j]
+            k_across = k_across_row[j]
+            k_total = k_total_row[j]
+            around_x = 0.0
+            around_y = 0.0
+            across_x = 0.0
+            across_y = 0.0
+            have_neighbours = False
+            for sub in range(n_sub):
+                # the brush moves through the patch at the rolling speed within the step
+                x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
+                x = x_step + 0.5 * rolling_speed * h_sub
+                base_x = slip_x - yaw_rate * y
+                # footprint pressure and friction factor, linearly interpolated in the row
+                position = (x - grid_x0) / grid_dx
+                k_low = int(np.floor(position))
+                if k_low < 0 or k_low >= n_grid - 1:
+                    nominal = 0.0
+                    factor = 0.0
+                else:
+                    frac = position - k_low
+                    nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
+                                                + frac * pressure_grid[k_low + 1, j])
+                    factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
+                        k_low + 1, j]
+                if nominal <= 0.0:
+                    if flags[i, j] != OUT:
+                        exit_energy += release_brush(
+                            kinematics, flags, pass_energy, i, j, k, mass[j], base_x,
+                            slip_y + yaw_rate * x)
+                    continue
+                if coupled and not have_neighbours:
+                    # Jacobi on the predicted deflections of the neighbours; the window
+                    # is consecutive around the belt, so its neighbours around are w -/+ 1
+                    have_neighbours = True
+                    if j > 0:
+                        across_x += old[w, j - 1, 0]
+                        across_y += old[w, j - 1, 1]
+                    if j < n_y - 1:
+                        across_x += old[w, j + 1, 0]
+                        across_y += old[w, j + 1, 1]
+                    if w > 0:
+                        around_x += old[w - 1, j, 0]
+                        around_y += old[w - 1, j, 1]
+                    if w < n_w - 1:
+                        around_x += old[w + 1, j, 0]
+                        around_y += old[w + 1, j, 1]
+                normal_force = nominal * area[j] / land_ratio
+                base_y = slip_y + yaw_rate * x
+                flag = flags[i, j]
+                u_x = kinematics[i, j, UX]
+                u_y = kinematics[i, j, UY]
+                v_x = kinematics[i, j, VX]
+                v_y = kinematics[i, j, VY]
+                h = h_sub
+                if flag == OUT:
+                    # entered during this step: only the time since it crossed the edge counts
+                    if rolling_speed > 0.0:
+                        h = min(h_sub, max((lead_edge[j] - x_step) / rolling_speed, 0.0))
+                    elif rolling_speed < 0.0:
+                        h = min(h_sub, max((trail_edge[j] - x_step) / rolling_speed, 0.0))
+                    h = max(h, 1e-3 * h_sub)
+                    if h < h_sub:
+                        x = x_step + 0.5 * rolling_speed * h
+                        nominal, factor = row_values(pressure_grid, factor_grid, grid_x0,
+                                                     grid_dx, pressure_scale, x, j)
+                        if nominal <= 0.0:
+                            continue
+                        normal_force = nominal * area[j] / land_ratio
+                        base_y = slip_y + yaw_rate * x
+                    u_x = 0.0
+                    u_y = 0.0
+                    v_x = base_x
+                    v_y = base_y
+                    pass_energy[i, j] = 0.0
+                # return mapping: the force that keeps the tip stuck, then the friction disc
+                if h == dt:
+                    m_h = m_h_row[j]
+                    viscous = viscous_row[j]
+                else:
+                    m_h = mass[j] / h
+                    viscous = 0.5 * k_total * h + damping[j]
+                admittance = m_h + viscous
+                drive_x = (m_h * v_x - k_total * u_x + k_around * around_x
+                           + k_across * across_x + viscous * base_x)
+                drive_y = (m_h * v_y - k_total * u_y + k_around * around_y
+                           + k_across * across_y + viscous * base_y)
+                # stick test on squares: the root (and its latency before the branch) only
+                # for the sliding brushes
+                drive2 = drive_x * drive_x + drive_y * drive_y
+                limit = static_coefficient(friction_code, friction_params, factor) * normal_force
+                sticks = drive2 <= limit * limit
+                drive = 0.0
+                if not sticks:
+                    # sliding, the inertia too goes by the trapezoidal rule: the step's
+                    # velocity is the mean of its start and end velocities
+                    drive_x += m_h * v_x
+                    drive_y += m_h * v_y
+                    admittance += m_h
+                    drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
+                if not sticks and n_sub == 1:
+                    # a whole step's slide: solved with the others after this loop
+                    slide_index[n_slide, 0] = i
+                    slide_index[n_slide, 1] = j
+                    slide[S_FACTOR, n_slide] = factor
+                    slide[S_NORMAL, n_slide] = normal_force
+                    slide[S_ADMITTANCE, n_slide] = admittance
+                    slide[S_DRIVE, n_slide] = drive
+                    slide[S_GUESS, n_slide] = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
+                    slide[S_DRIVE_X, n_slide] = drive_x
+                    slide[S_DRIVE_Y, n_slide] = drive_y
+                    slide[S_X, n_slide] = x
+                    slide[S_H, n_slide] = h
+                    slide[S_BASE_Y, n_slide] = base_y
+                    slide[S_VX, n_slide] = v_x
+                    slide[S_VY, n_slide] = v_y
+                    slide[S_UX, n_slide] = u_x
+                    slide[S_UY, n_slide] = u_y
+                    n_slide += 1
+                    continue
+                if sticks:
+                    new_vx = 0.0
+                    new_vy = 0.0
+                    force_x = -drive_x
+                    force_y = -drive_y
+                    speed = 0.0
+                    power = 0.0
+                else:
+                    guess = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
+                    speed, mu = solve_sliding_speed(
+                        friction_code, friction_params, friction_table, peak_z, bell_width,
+                        factor, normal_force, admittance, drive, guess)
+                    along_x = drive_x / drive
+                    along_y = drive_y / drive
+                    new_vx = speed * along_x
+                    new_vy = speed * along_y
+                    force_x = -mu * normal_force * along_x
+                    force_y = -mu * normal_force * along_y
+                    power = mu * normal_force * speed
+                    sliding += h
+                rate_x = new_vx - base_x
+                rate_y = new_vy - base_y
+                rate2 = rate_x * rate_x + rate_y * rate_y
+                end_vx, end_vy, lost_kinetic = end_velocity(sticks, new_vx, new_vy, v_x, v_y,
+                                                            base_x, base_y, mass[j])
+                numerical += lost_kinetic
+                kinematics[i, j, UX] = u_x + h * rate_x
+                kinematics[i, j, UY] = u_y + h * rate_y
+                kinematics[i, j, VX] = end_vx
+                kinematics[i, j, VY] = end_vy
+                flags[i, j] = IN
+                pass_energy[i, j] += power * h
+                dm = 0.0
+                if power > 0.0:
+                    dm = wear_mass_increment(wear_code, wear_params, power, normal_force,
+                                             area[j], width[j], speed, covered_row[j],
+                                             pass_energy[i, j], rho, h)
+                wear_mass[i, j] += dm
+                fx += force_x * h
+                fy += force_y * h
+                mz += (x * force_y - y * force_x) * h
+                fz += normal_force * h
+                mx += y * normal_force * h
+                friction_energy += power * h
+                damping_energy += damping[j] * rate2 * h
+                input_energy -= (force_x * base_x + force_y * base_y) * h
+                lost += dm
+                contact += h
+    solve_sliding_batch(friction_code, friction_params, friction_table, peak_z, bell_width,
+                        n_slide, slide, solve_work, pending)
+    # the brushes are closed as in the loop above, written out again: a shared function (not
+    # inlined) halves the layer's speed, its call paying reference counts on its arrays
+    for b in range(n_slide):
+        i = slide_index[b, 0]
+        j = slide_index[b, 1]
+        speed = solve_work[W_SPEED, b]
+        mu = solve_work[W_MU, b]
+        normal_force = slide[S_NORMAL, b]
+        drive = slide[S_DRIVE, b]
+        h = slide[S_H, b]
+        x = slide[S_X, b]
+        y = y_position[j]
+        v_x = slide[S_VX, b]
+        v_y = slide[S_VY, b]
+        base_x = slip_x - yaw_rate * y
+        base_y = slide[S_BASE_Y, b]
+        along_x = slide[S_DRIVE_X, b] / drive
+        along_y = slide[S_DRIVE_Y, b] / drive
+        new_vx = speed * along_x
+        new_vy = speed * along_y
+        force_x = -mu * normal_force * along_x
+        force_y = -mu * normal_force * along_y
+        power = mu * normal_force * speed
+        sliding += h
+        rate_x = new_vx - base_x
+        rate_y = new_vy - base_y
+        rate2 = rate_x * rate_x + rate_y * rate_y
+        end_vx, end_vy, lost_kinetic = end_velocity(False, new_vx, new_vy, v_x, v_y, base_x,
+                                                    base_y, mass[j])
+        numerical += lost_kinetic
+        kinematics[i, j, UX] = slide[S_UX, b] + h * rate_x
+        kinematics[i, j, UY] = slide[S_UY, b] + h * rate_y
+        kinematics[i, j, VX] = end_vx
+        kinematics[i, j, VY] = end_vy
+        flags[i, j] = IN
+        pass_energy[i, j] += power * h
+        dm = 0.0
+        if power > 0.0:
+            dm = wear_mass_increment(wear_code, wear_params, power, normal_force, area[j],
+                                     width[j], speed, covered_row[j], pass_energy[i, j], rho, h)
+        wear_mass[i, j] += dm
+        fx += force_x * h
+        fy += force_y * h
+        mz += (x * force_y - y * force_x) * h
+        fz += normal_force * h
+        mx += y * normal_force * h
+        friction_energy += power * h
+        damping_energy += damping[j] * rate2 * h
+        input_energy -= (force_x * base_x + force_y * base_y) * h
+        lost += dm
+        contact += h
+    totals[TOTAL_FX] = fx / dt
+    totals[TOTAL_FY] = fy / dt
+    totals[TOTAL_MZ] = mz / dt
+    totals[TOTAL_FZ] = fz / dt
+    totals[TOTAL_MX] = mx / dt
+    totals[TOTAL_FRICTION_POWER] = friction_energy / dt
+    totals[TOTAL_DAMPING_POWER] = damping_energy / dt
+    totals[TOTAL_EXIT_ENERGY] = exit_energy
+    totals[TOTAL_WEAR_MASS] = lost
+    totals[TOTAL_SLIDING] = sliding / dt
+    totals[TOTAL_CONTACT] = contact / dt
+    totals[TOTAL_INPUT_POWER] = input_energy / dt
+    totals[TOTAL_NUMERICAL_POWER] = numerical / dt

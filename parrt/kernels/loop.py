@@ -1,0 +1,229 @@
+"""numba kernels of the time loop: the tyre on imposed hub motion, brush layer (its trailing
+band sub-stepped) and structure staggered step by step.
+
+Twin: ``tests/reference/loop_numpy.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from parrt.kernels.brush import (
+    layer_step,
+    layer_work,
+)
+from parrt.kernels.layout import (
+    N_STRUCTURE,
+    N_TOTALS,
+    PLATE_X,
+    PLATE_Y,
+    PLATE_YAW,
+    RING_CAMBER,
+    RING_TORSION,
+    RING_Z,
+    TOTAL_EXIT_ENERGY,
+    TOTAL_FX,
+    TOTAL_FY,
+    TOTAL_FZ,
+    TOTAL_MX,
+    TOTAL_MZ,
+    TOTAL_WEAR_MASS,
+)
+from parrt.kernels.neighbours import (
+    mid_step_neighbours,
+    neighbour_prediction,
+)
+from parrt.kernels.structure import (
+    newmark_step,
+)
+
+
+@njit(cache=True, error_model="numpy")
+def band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+              pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+              trail_edge, contact_length, edge_band, band_substeps, band_width, mass,
+              stiffness, damping, area, width, coupling, slip_x, slip_y, yaw_rate,
+              rolling_speed, travel_speed, dt, friction_code, friction_params, friction_table,
+              wear_code, wear_params, rho, land_ratio, old, old_rest, x_sub, x_mid,
+              band_totals, totals, slide_index, slide, solve_work, pending):
+    """One step of the brush layer with its trailing band sub-stepped (``band_substeps`` of
+    :func:`advance_tyre`); ``totals`` as of :func:`layer_step` for the whole step.
+
+    The rest of the patch sees the band's brushes as :func:`layer_step` sees every neighbour
+    (predicted at mid-step from the step's start); the band's sub-steps see the rest at their
+    start-of-step state carried to the sub-step's middle. The band lies at ``trail_edge``,
+    where the brushes leave when the belt rolls forward; rolling backwards they leave at the
+    leading edge, which is then only edge sub-stepped as usual.
+    """
+    n_w = theta_index.shape[0]
+    member_travel = abs(rolling_speed) * dt
+    h = dt / band_substeps
+    mid_step_neighbours(old_rest, kinematics, flags, theta_index, x_position, y_position,
+                        slip_x, slip_y, yaw_rate, rolling_speed, dt, trail_edge, x_mid)
+    for t in range(N_TOTALS):
+        band_totals[t] = 0.0
+    for sub in range(band_substeps):
+        for w in range(n_w):
+            x_sub[w] = x_position[w] + rolling_speed * h * (band_substeps - 1 - sub)
+            x_mid[w] = x_sub[w] + 0.5 * rolling_speed * h
+        neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position, slip_x,
+                             slip_y, yaw_rate, 0.5 * h, (sub + 0.5) * h, x_position,
+                             trail_edge, member_travel, band_width, True)
+        # the sub-steps resolve the band's ramp themselves: no edge sub-steps within them
+        # but for the brushes that cross the edge
+        layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_sub, y_position,
+                   pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                   trail_edge, contact_length, 0.0, mass, stiffness, damping, area,
+                   width, coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, h,
+                   friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+                   land_ratio, old, totals, slide_index, slide, solve_work, pending, 2,
+                   x_position, member_travel, band_width)
+        for t in range(N_TOTALS):
+            # rates over the sub-step count for its share of the step; energies as they are
+            if t in (TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS):
+                band_totals[t] += totals[t]
+            else:
+                band_totals[t] += totals[t] / band_substeps
+    layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+               pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+               trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
+               coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
+               friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+               land_ratio, old_rest, totals, slide_index, slide, solve_work, pending, 1,
+               x_position, member_travel, band_width)
+    for t in range(N_TOTALS):
+        totals[t] += band_totals[t]
+
+
+@njit(cache=True, error_model="numpy")
+def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position,
+                 pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                 trail_edge, contact_length, edge_band, band_substeps, band_width, mass,
+                 stiffness, damping, area, width,
+                 coupling, friction_code, friction_params, friction_table, wear_code,
+                 wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx,
+                 hub_vy, hub_spin, camber_yaw_rate, rigid, displacement, velocity, acceleration,
+                 mass_matrix, damping_matrix, effective_inverse, totals_record, state_record):
+    """Advance the tyre on imposed hub motion by ``n_steps`` steps of ``dt``.
+
+    The brush layer is stepped first with the plate velocity of the previous step, then the
+    structure (ring and plate, :func:`newmark_step`) with the contact forces just found
+    (staggered coupling; stable while the steps resolve the plate-brush frequency).
+
+    Parameters
+    ----------
+    rotation : float64[1]
+        Spin angle of the belt [rad]; updated.
+    edge_band : float
+        Width of the sub-stepped band at the patch edges [m].
+    band_substeps : int
+        With neighbour coupling and more than 1, the brushes within ``band_width`` [m] before
+        their row's trailing edge are advanced together in this many sub-steps, their
+        neighbours predicted anew before each (:func:`neighbour_prediction`), and the rest of
+        the patch in one step: near the trailing edge the brushes of a row snap out one after
+        another and move against their neighbours, which a step that holds the neighbours
+        cannot follow (docs/tyre.md, Small slip).
+    window_half_length : float
+        Brushes with ``|x|`` below this are examined for contact [m].
+    rolling_radius : float
+        Effective rolling radius [m]: belt speed through the patch is spin x this.
+    hub_vx, hub_vy : float
+        Hub velocity over the road in the wheel frame [m/s].
+    hub_spin : float
+        Wheel (rim) spin rate [rad/s], positive rolling forward.
+    camber_yaw_rate : float
+        Yaw rate the ring's inclination adds to the belt in the patch [rad/s]
+        (:meth:`parrt.model.TyreModel.camber_yaw_rate`).
+    rigid : bool
+        Frozen structure: the plate keeps the yaw in ``displacement`` and does not move (all
+        zeros: a rigid carcass).
+    displacement, velocity, acceleration : float64[N_STRUCTURE]
+        Structural state; updated.
+    totals_record : float64[n_steps, N_TOTALS]
+        Out: the brush totals of each step.
+    state_record : float64[n_steps, N_STRUCTURE]
+        Out: the structural displacements after each step.
+
+    Other parameters are those of :func:`brush_layer_step` and :func:`newmark_step`.
+    """
+    n_theta = kinematics.shape[0]
+    n_y = kinematics.shape[1]
+    pitch_angle = 2.0 * np.pi / n_theta
+    half_count = int(np.ceil(window_half_length / (rolling_radius * pitch_angle))) + 1
+    n_w = 2 * half_count + 1
+    theta_index = np.zeros(n_w, dtype=np.int64)
+    x_position = np.zeros(n_w)
+    old = np.zeros((n_w, n_y, 2))
+    old_rest = np.zeros((n_w, n_y, 2))
+    x_sub = np.zeros(n_w)
+    x_mid = np.zeros(n_w)
+    band_totals = np.zeros(N_TOTALS)
+    totals = np.zeros(N_TOTALS)
+    force = np.zeros(N_STRUCTURE)
+    banded = (coupling[0] > 0.0 or coupling[1] > 0.0) and band_substeps > 1
+    slide_index, slide, solve_work, pending = layer_work(n_w, n_y)
+    for step in range(n_steps):
+        ring_spin = hub_spin + (0.0 if rigid else velocity[RING_TORSION])
+        rotation[0] += ring_spin * dt
+        centre = int(np.floor(rotation[0] / pitch_angle + 0.5))
+        for w in range(n_w):
+            index = centre - half_count + w
+            theta_index[w] = index % n_theta
+            # material brush i sits at angle i*pitch; rolling forward carries it rearwards
+            x_position[w] = rolling_radius * (index * pitch_angle - rotation[0])
+        if rigid:
+            # frozen structure: the plate keeps its given yaw and does not move
+            plate_yaw = displacement[PLATE_YAW]
+            plate_vx = 0.0
+            plate_vy = 0.0
+            plate_yaw_rate = 0.0
+        else:
+            plate_yaw = displacement[PLATE_YAW]
+            plate_vx = velocity[PLATE_X]
+            plate_vy = velocity[PLATE_Y]
+            plate_yaw_rate = velocity[PLATE_YAW]
+        cos_yaw = np.cos(plate_yaw)
+        sin_yaw = np.sin(plate_yaw)
+        road_x = hub_vx * cos_yaw + hub_vy * sin_yaw
+        road_y = -hub_vx * sin_yaw + hub_vy * cos_yaw
+        rolling_speed = ring_spin * rolling_radius
+        slip_x = road_x + plate_vx - rolling_speed
+        slip_y = road_y + plate_vy
+        yaw_rate = plate_yaw_rate + camber_yaw_rate
+        travel = np.sqrt(hub_vx * hub_vx + hub_vy * hub_vy)
+        if banded:
+            band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
+                      y_position, pressure_grid, factor_grid, grid_x0, grid_dx,
+                      pressure_scale, lead_edge, trail_edge, contact_length, edge_band,
+                      band_substeps, band_width, mass, stiffness, damping, area, width,
+                      coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel, dt,
+                      friction_code, friction_params, friction_table, wear_code, wear_params,
+                      rho, land_ratio, old, old_rest, x_sub, x_mid, band_totals, totals,
+                      slide_index, slide, solve_work, pending)
+        else:
+            if coupling[0] > 0.0 or coupling[1] > 0.0:
+                mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position,
+                                    slip_x, slip_y, yaw_rate, rolling_speed, dt, trail_edge,
+                                    x_mid)
+            layer_step(
+                kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
+                pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
+                coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel, dt, friction_code,
+                friction_params, friction_table, wear_code, wear_params, rho, land_ratio, old,
+                totals, slide_index, slide, solve_work, pending, 0, x_position, 0.0, 0.0)
+        for t in range(N_TOTALS):
+            totals_record[step, t] = totals[t]
+        if not rigid:
+            for r in range(N_STRUCTURE):
+                force[r] = 0.0
+            force[PLATE_X] = totals[TOTAL_FX]
+            force[PLATE_Y] = totals[TOTAL_FY]
+            force[PLATE_YAW] = totals[TOTAL_MZ]
+            force[RING_Z] = totals[TOTAL_FZ]
+            force[RING_CAMBER] = totals[TOTAL_MX]
+            newmark_step(displacement, velocity, acceleration, force, mass_matrix,
+                         damping_matrix, effective_inverse, dt)
+        for r in range(N_STRUCTURE):
+            state_record[step, r] = displacement[r]
