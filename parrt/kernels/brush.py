@@ -232,19 +232,18 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
         power [W], energy released at exit [J], wear mass of the step [kg], sliding and contact
         counts, the power the belt's motion puts into the brushes and the numerical power [W].
     """
-    slide_index, slide, solve_work, pending = layer_work(theta_index.shape[0],
-                                                         kinematics.shape[1])
     if coupling[0] > 0.0 or coupling[1] > 0.0:
         mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position, slip_x,
                             slip_y, yaw_rate, rolling_speed, dt, trail_edge,
                             np.empty(theta_index.shape[0]))
     layer_step(
-        kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
-        pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
-        contact_length, edge_band, mass, stiffness, damping, area, width, coupling, slip_x,
-        slip_y, yaw_rate, rolling_speed, travel_speed, dt, friction_code, friction_params,
-        friction_table, wear_code, wear_params, rho, land_ratio, old, totals, slide_index,
-        slide, solve_work, pending, 0, x_position, 0.0, 0.0)
+        (kinematics, flags, pass_energy, wear_mass), (theta_index, x_position, y_position),
+        (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
+         contact_length), edge_band, (mass, stiffness, damping, area, width, coupling),
+        (slip_x, slip_y, yaw_rate, rolling_speed, travel_speed), dt,
+        (friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+         land_ratio), old, totals, layer_work(theta_index.shape[0], kinematics.shape[1]), 0,
+        (x_position, 0.0, 0.0))
 
 
 @njit(cache=True, error_model="numpy")
@@ -256,21 +255,61 @@ def layer_work(n_w, n_y):
 
 
 @njit(cache=True, error_model="numpy")
-def layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
-               pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
-               trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
-               coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
-               friction_code, friction_params, friction_table, wear_code, wear_params, rho,
-               land_ratio, old, totals, slide_index, slide, solve_work, pending, part,
-               member_x, member_travel, band_width):
-    """:func:`brush_layer_step` with its work arrays (:func:`layer_work`) given, so that a
-    time loop allocates them once.
+def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, old, totals,
+               work, part, band):
+    """:func:`brush_layer_step` with its arguments grouped and its work arrays
+    (:func:`layer_work`) given, so that a time loop allocates them once.
 
     ``part`` 0 advances every brush of the window; 1 only those outside the trailing band, 2
     only those inside it: a brush is in the band when its position at the end of the whole
     step, ``member_x``, lies within ``member_travel`` behind and ``band_width`` before its
-    row's trailing edge (:func:`advance_tyre` sub-steps the band). The neighbours'
-    deflections are those in ``old`` (:func:`neighbour_prediction`, by the caller)."""
+    row's trailing edge (:func:`parrt.kernels.loop.advance_tyre` sub-steps the band). The
+    neighbours' deflections are those in ``old``
+    (:func:`parrt.kernels.neighbours.neighbour_prediction`, by the caller).
+
+    Parameters
+    ----------
+    state : tuple
+        ``(kinematics, flags, pass_energy, wear_mass)`` of :func:`brush_layer_step`; updated.
+    window : tuple
+        ``(theta_index, x_position, y_position)`` of :func:`brush_layer_step`.
+    footprint : tuple
+        ``(pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+        trail_edge, contact_length)`` of :func:`brush_layer_step`.
+    edge_band : float
+        Width of the sub-stepped band at each edge [m].
+    brushes : tuple
+        ``(mass, stiffness, damping, area, width, coupling)`` of :func:`brush_layer_step`.
+    motion : tuple
+        ``(slip_x, slip_y, yaw_rate, rolling_speed, travel_speed)`` of
+        :func:`brush_layer_step` [m/s, m/s, rad/s, m/s, m/s].
+    dt : float
+        Step [s].
+    laws : tuple
+        ``(friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+        land_ratio)`` of :func:`brush_layer_step`.
+    old : float64[n_w, n_y, 2]
+        The neighbours' deflections [m].
+    totals : float64[N_TOTALS]
+        Out: the step's totals, as of :func:`brush_layer_step`.
+    work : tuple
+        ``(slide_index, slide, solve_work, pending)``, :func:`layer_work`.
+    part : int
+        Which brushes: 0 all, 1 outside the trailing band, 2 inside it.
+    band : tuple
+        ``(member_x, member_travel, band_width)``: positions of the window at the end of the
+        whole step [m], and how far behind [m] and before [m] its row's trailing edge a brush
+        is in the band.
+    """
+    kinematics, flags, pass_energy, wear_mass = state
+    theta_index, x_position, y_position = window
+    (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
+     contact_length) = footprint
+    mass, stiffness, damping, area, width, coupling = brushes
+    slip_x, slip_y, yaw_rate, rolling_speed, travel_speed = motion
+    friction_code, friction_params, friction_table, wear_code, wear_params, rho, land_ratio = laws
+    slide_index, slide, solve_work, pending = work
+    member_x, member_travel, band_width = band
     n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
     coupled = coupling[0] > 0.0 or coupling[1] > 0.0

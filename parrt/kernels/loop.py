@@ -40,24 +40,52 @@ from parrt.kernels.structure import (
 
 
 @njit(cache=True, error_model="numpy")
-def band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
-              pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
-              trail_edge, contact_length, edge_band, band_substeps, band_width, mass,
-              stiffness, damping, area, width, coupling, slip_x, slip_y, yaw_rate,
-              rolling_speed, travel_speed, dt, friction_code, friction_params, friction_table,
-              wear_code, wear_params, rho, land_ratio, old, old_rest, x_sub, x_mid,
-              band_totals, totals, slide_index, slide, solve_work, pending):
+def band_step(state, window, footprint, edge_band, band_substeps, band_width, brushes, motion,
+              dt, laws, scratch, totals, work):
     """One step of the brush layer with its trailing band sub-stepped (``band_substeps`` of
-    :func:`advance_tyre`); ``totals`` as of :func:`layer_step` for the whole step.
+    :func:`advance_tyre`); ``totals`` as of :func:`~parrt.kernels.brush.layer_step` for the
+    whole step.
 
-    The rest of the patch sees the band's brushes as :func:`layer_step` sees every neighbour
-    (predicted at mid-step from the step's start); the band's sub-steps see the rest at their
-    start-of-step state carried to the sub-step's middle. The band lies at ``trail_edge``,
-    where the brushes leave when the belt rolls forward; rolling backwards they leave at the
-    leading edge, which is then only edge sub-stepped as usual.
+    The rest of the patch sees the band's brushes as :func:`~parrt.kernels.brush.layer_step`
+    sees every neighbour (predicted at mid-step from the step's start); the band's sub-steps
+    see the rest at their start-of-step state carried to the sub-step's middle. The band lies
+    at ``trail_edge``, where the brushes leave when the belt rolls forward; rolling backwards
+    they leave at the leading edge, which is then only edge sub-stepped as usual.
+
+    Parameters
+    ----------
+    state, window, footprint : tuple
+        As of :func:`~parrt.kernels.brush.layer_step`.
+    edge_band : float
+        Width of the sub-stepped band at each edge, outside the trailing band [m].
+    band_substeps : int
+        Sub-steps of the trailing band.
+    band_width : float
+        How far before its row's trailing edge a brush is in the band [m].
+    brushes, motion : tuple
+        As of :func:`~parrt.kernels.brush.layer_step`.
+    dt : float
+        Step [s].
+    laws : tuple
+        As of :func:`~parrt.kernels.brush.layer_step`.
+    scratch : tuple
+        Work arrays ``(old, old_rest, x_sub, x_mid, band_totals)``: the neighbours'
+        deflections the band and the rest see [m], the window's positions at a sub-step's end
+        and middle [m], and the band's totals.
+    totals : float64[N_TOTALS]
+        Out: the step's totals.
+    work : tuple
+        :func:`~parrt.kernels.brush.layer_work` of the window.
     """
+    kinematics, flags = state[0], state[1]
+    theta_index, x_position, y_position = window
+    trail_edge = footprint[6]
+    slip_x, slip_y, yaw_rate, rolling_speed = motion[0], motion[1], motion[2], motion[3]
+    old, old_rest, x_sub, x_mid, band_totals = scratch
     n_w = theta_index.shape[0]
     member_travel = abs(rolling_speed) * dt
+    band = (x_position, member_travel, band_width)
+    sub_window = (theta_index, x_sub, y_position)
     h = dt / band_substeps
     mid_step_neighbours(old_rest, kinematics, flags, theta_index, x_position, y_position,
                         slip_x, slip_y, yaw_rate, rolling_speed, dt, trail_edge, x_mid)
@@ -72,26 +100,16 @@ def band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position
                              trail_edge, member_travel, band_width, True)
         # the sub-steps resolve the band's ramp themselves: no edge sub-steps within them
         # but for the brushes that cross the edge
-        layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_sub, y_position,
-                   pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
-                   trail_edge, contact_length, 0.0, mass, stiffness, damping, area,
-                   width, coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, h,
-                   friction_code, friction_params, friction_table, wear_code, wear_params, rho,
-                   land_ratio, old, totals, slide_index, slide, solve_work, pending, 2,
-                   x_position, member_travel, band_width)
+        layer_step(state, sub_window, footprint, 0.0, brushes, motion, h, laws, old, totals,
+                   work, 2, band)
         for t in range(N_TOTALS):
             # rates over the sub-step count for its share of the step; energies as they are
             if t in (TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS):
                 band_totals[t] += totals[t]
             else:
                 band_totals[t] += totals[t] / band_substeps
-    layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
-               pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
-               trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
-               coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel_speed, dt,
-               friction_code, friction_params, friction_table, wear_code, wear_params, rho,
-               land_ratio, old_rest, totals, slide_index, slide, solve_work, pending, 1,
-               x_position, member_travel, band_width)
+    layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, old_rest, totals,
+               work, 1, band)
     for t in range(N_TOTALS):
         totals[t] += band_totals[t]
 
@@ -161,8 +179,18 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
     band_totals = np.zeros(N_TOTALS)
     totals = np.zeros(N_TOTALS)
     force = np.zeros(N_STRUCTURE)
-    banded = (coupling[0] > 0.0 or coupling[1] > 0.0) and band_substeps > 1
-    slide_index, slide, solve_work, pending = layer_work(n_w, n_y)
+    coupled = coupling[0] > 0.0 or coupling[1] > 0.0
+    banded = coupled and band_substeps > 1
+    # the brush layer's arguments, grouped as layer_step takes them
+    state = (kinematics, flags, pass_energy, wear_mass)
+    window = (theta_index, x_position, y_position)
+    footprint = (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                 trail_edge, contact_length)
+    brushes = (mass, stiffness, damping, area, width, coupling)
+    laws = (friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+            land_ratio)
+    scratch = (old, old_rest, x_sub, x_mid, band_totals)
+    work = layer_work(n_w, n_y)
     for step in range(n_steps):
         ring_spin = hub_spin + (0.0 if rigid else velocity[RING_TORSION])
         rotation[0] += ring_spin * dt
@@ -192,27 +220,17 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         slip_y = road_y + plate_vy
         yaw_rate = plate_yaw_rate + camber_yaw_rate
         travel = np.sqrt(hub_vx * hub_vx + hub_vy * hub_vy)
+        motion = (slip_x, slip_y, yaw_rate, rolling_speed, travel)
         if banded:
-            band_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
-                      y_position, pressure_grid, factor_grid, grid_x0, grid_dx,
-                      pressure_scale, lead_edge, trail_edge, contact_length, edge_band,
-                      band_substeps, band_width, mass, stiffness, damping, area, width,
-                      coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel, dt,
-                      friction_code, friction_params, friction_table, wear_code, wear_params,
-                      rho, land_ratio, old, old_rest, x_sub, x_mid, band_totals, totals,
-                      slide_index, slide, solve_work, pending)
+            band_step(state, window, footprint, edge_band, band_substeps, band_width, brushes,
+                      motion, dt, laws, scratch, totals, work)
         else:
-            if coupling[0] > 0.0 or coupling[1] > 0.0:
+            if coupled:
                 mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position,
                                     slip_x, slip_y, yaw_rate, rolling_speed, dt, trail_edge,
                                     x_mid)
-            layer_step(
-                kinematics, flags, pass_energy, wear_mass, theta_index, x_position, y_position,
-                pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
-                trail_edge, contact_length, edge_band, mass, stiffness, damping, area, width,
-                coupling, slip_x, slip_y, yaw_rate, rolling_speed, travel, dt, friction_code,
-                friction_params, friction_table, wear_code, wear_params, rho, land_ratio, old,
-                totals, slide_index, slide, solve_work, pending, 0, x_position, 0.0, 0.0)
+            layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, old,
+                       totals, work, 0, (x_position, 0.0, 0.0))
         for t in range(N_TOTALS):
             totals_record[step, t] = totals[t]
         if not rigid:
