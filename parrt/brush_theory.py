@@ -57,7 +57,21 @@ def lateral_force(slip_angle: np.ndarray, fz: float, mu: float, c_p: float,
 
 def aligning_moment(slip_angle: np.ndarray, fz: float, mu: float, c_p: float,
                     half_length: float) -> np.ndarray:
-    """Aligning moment in pure side slip [N m] (ISO: positive for positive slip angle)."""
+    """Aligning moment in pure side slip [N m] (ISO: positive for positive slip angle).
+
+    Parameters
+    ----------
+    slip_angle
+        Slip angle [rad].
+    fz
+        Vertical load [N].
+    mu
+        Friction coefficient [-].
+    c_p
+        Tread stiffness per unit length [N/m2].
+    half_length
+        Contact half-length [m].
+    """
     sigma = np.tan(np.asarray(slip_angle, dtype=float))
     theta = slip_stiffness(c_p, half_length) / (3.0 * mu * fz)
     t = np.abs(theta * sigma)
@@ -71,6 +85,19 @@ def longitudinal_force(slip_ratio: np.ndarray, fz: float, mu: float, c_p: float,
 
     The practical slip of the brush model is ``kappa / (1 + kappa)``: the slip velocity over the
     speed at which the brushes travel through the patch.
+
+    Parameters
+    ----------
+    slip_ratio
+        Slip ratio [-], > -1.
+    fz
+        Vertical load [N].
+    mu
+        Friction coefficient [-].
+    c_p
+        Tread stiffness per unit length [N/m2].
+    half_length
+        Contact half-length [m].
     """
     kappa = np.asarray(slip_ratio, dtype=float)
     sigma = kappa / (1.0 + kappa)

@@ -19,7 +19,15 @@ AXIS_SYSTEM = ("ISO 8855 (x forward, y left, z up); forces of the road on the ty
 
 
 def global_attributes(tyre: TyreParameters, **extra: Any) -> dict[str, Any]:
-    """Attributes every parrt file carries: conventions, version, tyre hash and the tyre."""
+    """Attributes every parrt file carries: conventions, version, tyre hash and the tyre.
+
+    Parameters
+    ----------
+    tyre
+        The tyre the file describes.
+    **extra
+        Further attributes; dicts and lists are stored as JSON.
+    """
     attrs = {
         "Conventions": "CF-1.10",
         "source": f"parrt {__version__}",
@@ -53,6 +61,8 @@ def tyre_table_dataset(tyre: TyreParameters, slip_ratio: np.ndarray, slip_angle:
         Relaxation lengths over ``fz`` [m].
     speed
         Rig speed of the characterisation [m/s].
+    **extra
+        Further global attributes (:func:`global_attributes`).
     """
     dims = ("slip_ratio", "slip_angle", "fz", "camber")
     data = xr.Dataset(
@@ -81,7 +91,13 @@ def tyre_table_dataset(tyre: TyreParameters, slip_ratio: np.ndarray, slip_angle:
 
 
 def content_hash(data: xr.Dataset) -> str:
-    """Checksum of a Dataset's numbers, to detect a corrupted file."""
+    """Checksum of a Dataset's numbers, to detect a corrupted file.
+
+    Parameters
+    ----------
+    data
+        The Dataset.
+    """
     digest = hashlib.sha256()
     for name in sorted(data.variables):
         digest.update(name.encode())
@@ -90,7 +106,15 @@ def content_hash(data: xr.Dataset) -> str:
 
 
 def write_atomic(data: xr.Dataset, path: str | Path) -> Path:
-    """Write a Dataset to netCDF through a temporary file and a rename: never half-written."""
+    """Write a Dataset to netCDF through a temporary file and a rename: never half-written.
+
+    Parameters
+    ----------
+    data
+        The Dataset; written with its :func:`content_hash`.
+    path
+        Target file.
+    """
     path = Path(path)
     data = data.copy()
     data.attrs["content_hash"] = content_hash(data)
@@ -98,7 +122,13 @@ def write_atomic(data: xr.Dataset, path: str | Path) -> Path:
 
 
 def read_verified(path: str | Path) -> xr.Dataset | None:
-    """Load a Dataset written by :func:`write_atomic`; None if missing, unreadable or corrupt."""
+    """Load a Dataset written by :func:`write_atomic`; None if missing, unreadable or corrupt.
+
+    Parameters
+    ----------
+    path
+        The file.
+    """
     path = Path(path)
     if not path.is_file():
         return None

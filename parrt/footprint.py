@@ -89,8 +89,43 @@ def _grid(half_extent: float) -> np.ndarray:
     return GRID_STEP * np.arange(-n, n + 1)
 
 
+class FootprintModel(Law):
+    """Base of the footprint models: each solves the nominal contact pressure of the tyre."""
+
+    @staticmethod
+    def solve(tyre: TyreParameters, values: Mapping[str, float], y_centres: np.ndarray,
+              y_widths: np.ndarray, fz: float, tilt: float, worn_rows: np.ndarray | None,
+              text: Mapping[str, str]) -> Footprint:
+        """Nominal contact pressure under load.
+
+        Parameters
+        ----------
+        tyre
+            The tyre.
+        values
+            The footprint model's parameter values [SI].
+        y_centres, y_widths
+            Lateral centres and widths of the rows [m].
+        fz
+            Vertical load [N].
+        tilt
+            Tilt of the pressure distribution [rad] (positive lifts the +y side).
+        worn_rows
+            Worn depth of each row [m]; None for a new tread.
+        text
+            The model's text parameters (``file`` of ``external``).
+
+        Returns
+        -------
+        Footprint
+            The pressure on its grid and each row's contact extent.
+        """
+        raise NotImplementedError(f"footprint model {FootprintModel.__name__} is abstract: "
+                                  "each registered model defines solve")
+
+
 @FOOTPRINT_MODELS.register("none")
-class NoContact(Law):
+class NoContact(FootprintModel):
     """No tyre-road contact: a lifted wheel carries no pressure."""
 
     source = "switch"
@@ -115,7 +150,7 @@ _BRUSH_THEORY = "Pacejka, Tyre and Vehicle Dynamics, brush model chapter"
 
 
 @FOOTPRINT_MODELS.register("parabolic")
-class Parabolic(Law):
+class Parabolic(FootprintModel):
     """Parabolic pressure along a patch of given half-length, uniform across it (brush theory)."""
 
     source = _BRUSH_THEORY
@@ -128,7 +163,7 @@ class Parabolic(Law):
 
 
 @FOOTPRINT_MODELS.register("uniform")
-class Uniform(Law):
+class Uniform(FootprintModel):
     """Uniform pressure over a rectangle of given half-length."""
 
     source = "simplest footprint; Archard rigs of seed 001"
@@ -146,6 +181,21 @@ def crown_gap(x: np.ndarray, y: np.ndarray, radius: float, crown_radius: float, 
 
     Circumferential curvature ``1/radius``, transverse crown curvature ``1/crown_radius``, a
     tilt (positive lifts the +y side, as positive ISO camber does) and the worn depth per row.
+
+    Parameters
+    ----------
+    x
+        Abscissae along the patch [m].
+    y
+        Lateral positions of the rows [m].
+    radius
+        Unloaded (circumferential) radius [m].
+    crown_radius
+        Transverse crown radius [m].
+    tilt
+        Tilt of the tread to the road [rad].
+    worn_rows
+        Worn depth of each row [m], or None.
     """
     gap = x[:, None] ** 2 / (2.0 * radius) + y[None, :] ** 2 / (2.0 * crown_radius)
     gap = gap + np.tan(tilt) * y[None, :]
@@ -216,6 +266,15 @@ def taper(pressure: np.ndarray, half_width: float, dx: float) -> np.ndarray:
 
     The tread layer spreads the belt's contact pressure over about its own thickness, so the
     pressure falls to zero continuously at the patch edges and the brushes leaving it slide back.
+
+    Parameters
+    ----------
+    pressure
+        ``(n_x, n_y)`` pressure on the footprint grid [Pa].
+    half_width
+        Half-width of the triangle [m].
+    dx
+        Grid spacing along x [m].
     """
     n = max(int(round(half_width / dx)), 1)
     kernel = 1.0 - np.abs(np.arange(-n, n + 1)) / (n + 1)
@@ -227,7 +286,7 @@ def taper(pressure: np.ndarray, half_width: float, dx: float) -> np.ndarray:
 
 
 @FOOTPRINT_MODELS.register("foundation")
-class Foundation(Law):
+class Foundation(FootprintModel):
     """Elastic foundation under the crown with the belt as an equivalent beam (EJ).
 
     The local approach of the crown (circumferential and transverse curvature, camber tilt and
@@ -258,7 +317,17 @@ class Foundation(Law):
     @staticmethod
     def modulus(tyre: TyreParameters, values: Mapping[str, float], y_centres: np.ndarray,
                 y_widths: np.ndarray) -> float:
-        """Foundation modulus [Pa/m]: secant ``K_rz`` at the reference load, then inflation."""
+        """Foundation modulus [Pa/m]: secant ``K_rz`` at the reference load, then inflation.
+
+        Parameters
+        ----------
+        tyre
+            The tyre.
+        values
+            The footprint model's parameter values.
+        y_centres, y_widths
+            Lateral centres and widths of the rows [m].
+        """
         v = tyre.values
         keys = ("K_rz", "reference_load", "unloaded_radius", "crown_radius", "EJ",
                 "tread_width", "inflation_pressure", "reference_pressure")
@@ -302,7 +371,7 @@ class Foundation(Law):
 
 
 @FOOTPRINT_MODELS.register("external")
-class External(Law):
+class External(FootprintModel):
     """A measured or FE pressure map read from a file, scaled to the current load."""
 
     source = PAPER_002 + ", section 2.2 (normal contact solved outside the model)"
@@ -325,6 +394,11 @@ def read_pressure_map(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndar
 
     The CSV form has a header row ``x,<y1>,<y2>,...`` and one row per x: the first column is x,
     the others the pressure at each y.
+
+    Parameters
+    ----------
+    path
+        The netCDF or CSV file.
     """
     path = Path(path)
     if not path.is_file():
@@ -356,7 +430,21 @@ def read_pressure_map(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndar
 def solve_footprint(tyre: TyreParameters, y_centres: np.ndarray, y_widths: np.ndarray,
                     fz: float, tilt: float = 0.0, worn_rows: np.ndarray | None = None
                     ) -> Footprint:
-    """Footprint of the tyre's chosen model at load ``fz`` [N] and tilt [rad]."""
+    """Footprint of the tyre's chosen model at load ``fz`` [N] and tilt [rad].
+
+    Parameters
+    ----------
+    tyre
+        The tyre, with its footprint model.
+    y_centres, y_widths
+        Lateral centres and widths of the rows [m].
+    fz
+        Vertical load [N].
+    tilt
+        Tilt of the pressure distribution [rad] (:meth:`parrt.model.TyreModel.footprint_tilt`).
+    worn_rows
+        Worn depth of each row [m]; None for a new tread.
+    """
     model = FOOTPRINT_MODELS.get(tyre.footprint.name)
     return model.solve(tyre, tyre.footprint.values, y_centres, y_widths, fz, tilt, worn_rows,
                        tyre.footprint.text)
@@ -364,5 +452,15 @@ def solve_footprint(tyre: TyreParameters, y_centres: np.ndarray, y_widths: np.nd
 
 def roll_stiffness(footprint: Footprint, modulus: float, y_centres: np.ndarray,
                    y_widths: np.ndarray) -> float:
-    """Roll stiffness of the loaded foundation about the patch centre line [N m/rad]."""
+    """Roll stiffness of the loaded foundation about the patch centre line [N m/rad].
+
+    Parameters
+    ----------
+    footprint
+        The loaded footprint.
+    modulus
+        Foundation modulus [Pa/m].
+    y_centres, y_widths
+        Lateral centres and widths of the rows [m].
+    """
     return float(np.sum(modulus * y_centres ** 2 * y_widths * footprint.length))

@@ -60,6 +60,15 @@ def row_edges(tread_width: float, rows: int, shoulder_refinement: float) -> np.n
 
     ``shoulder_refinement`` blends uniform spacing (0) with cosine spacing (1), which puts
     narrower rows at the shoulders.
+
+    Parameters
+    ----------
+    tread_width
+        Width of the tread [m].
+    rows
+        Number of rows.
+    shoulder_refinement
+        0 for uniform rows to 1 for cosine spacing [-].
     """
     s = np.linspace(-1.0, 1.0, rows + 1)
     cosine = -np.cos(np.pi * (s + 1.0) / 2.0)
@@ -157,6 +166,15 @@ def coupling_ratios(tyre: TyreParameters, grid: BrushGrid) -> np.ndarray:
     tyre's own grid keeps exactly ``neighbour_coupling``. A fixed ratio instead would weaken
     the tread's coupling as the grid is refined, and the refined grid would tend to independent
     brushes (docs/tyre.md, Small slip).
+
+
+    Parameters
+    ----------
+    tyre
+        The tyre (``neighbour_coupling``, ``coupling_pitch``,
+        ``coupling_rows``).
+    grid
+        The brush grid the ratios are for.
 
     Returns
     -------

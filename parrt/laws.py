@@ -25,12 +25,24 @@ class Law:
     @classmethod
     def relation_problems(cls, values: Mapping[str, float]) -> list[tuple[str, str, str]]:
         """``(parameter, message, expected)`` for values that are each within their bounds but
-        together make no physical sense; none by default."""
+        together make no physical sense; none by default.
+
+        Parameters
+        ----------
+        values
+            The law's parameter values by name [SI].
+        """
         return []
 
     @classmethod
     def pack(cls, values: Mapping[str, float]) -> np.ndarray:
-        """Parameter values [SI] as the float64 array the kernels read."""
+        """Parameter values [SI] as the float64 array the kernels read.
+
+        Parameters
+        ----------
+        values
+            The law's parameter values by name [SI]; every declared parameter is needed.
+        """
         packed = np.zeros(max(len(cls.parameters), 1))
         for index, parameter in enumerate(cls.parameters):
             packed[index] = float(values[parameter.name])

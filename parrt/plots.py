@@ -27,6 +27,17 @@ def combined_slip_diagram(table: xr.Dataset, variable: str, path: str | Path,
 
     Each curve holds the slip angle and sweeps the slip ratio, as in seed 002's figures 5-6;
     loads missing from the table are drawn at the nearest tabulated load.
+
+    Parameters
+    ----------
+    table
+        A tyre table (:func:`parrt.datasets.tyre_table_dataset`).
+    variable
+        ``"Fy"`` or ``"Mz"``, drawn against Fx.
+    path
+        Image file to write.
+    loads
+        Vertical loads of the curves [N].
     """
     plt = _pyplot()
     zero_camber = _nearest(table["camber"].values, 0.0)
@@ -57,7 +68,15 @@ def combined_slip_diagram(table: xr.Dataset, variable: str, path: str | Path,
 
 
 def pure_slip_curves(table: xr.Dataset, path: str | Path) -> Path:
-    """Fy and Mz against slip angle and Fx against slip ratio at every load (camber 0)."""
+    """Fy and Mz against slip angle and Fx against slip ratio at every load (camber 0).
+
+    Parameters
+    ----------
+    table
+        A tyre table (:func:`parrt.datasets.tyre_table_dataset`).
+    path
+        Image file to write.
+    """
     plt = _pyplot()
     zero_camber = _nearest(table["camber"].values, 0.0)
     k0 = _nearest(table["slip_ratio"].values, 0.0)

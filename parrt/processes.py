@@ -41,6 +41,12 @@ def _end_with_parent(parent: int) -> None:
 
 
 def worker_pool(max_workers: int) -> ProcessPoolExecutor:
-    """A process pool whose workers end within about a second of this process's death."""
+    """A process pool whose workers end within about a second of this process's death.
+
+    Parameters
+    ----------
+    max_workers
+        Number of worker processes.
+    """
     return ProcessPoolExecutor(max_workers=max_workers, initializer=_end_with_parent,
                                initargs=(os.getpid(),))

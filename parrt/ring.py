@@ -43,12 +43,25 @@ class Structure:
     stiffness: np.ndarray
 
     def effective_inverse(self, dt: float) -> np.ndarray:
-        """Inverse of ``K + 2 C/dt + 4 M/dt**2`` for :func:`parrt.kernels.newmark_step`."""
+        """Inverse of ``K + 2 C/dt + 4 M/dt**2`` for :func:`parrt.kernels.newmark_step`.
+
+        Parameters
+        ----------
+        dt
+            Step [s].
+        """
         return np.linalg.inv(self.stiffness + 2.0 / dt * self.damping
                              + 4.0 / dt ** 2 * self.mass)
 
     def static_deflection(self, force: np.ndarray) -> np.ndarray:
-        """Displacements under a constant generalised force."""
+        """Displacements under a constant generalised force.
+
+        Parameters
+        ----------
+        force
+            Generalised force, laid out as the degrees of freedom
+            (:mod:`parrt.kernels.layout`) [N, N m].
+        """
         return np.linalg.solve(self.stiffness, force)
 
 
@@ -57,6 +70,13 @@ def scaled_elements(tyre: TyreParameters, fz: float) -> dict[str, float]:
 
     Sidewall elements scale with ``(p/p_ref)**pressure_exponent``; residual ones (longer patch,
     stiffer local belt) with ``(Fz/Fz_ref)**load_exponent``.
+
+    Parameters
+    ----------
+    tyre
+        The tyre.
+    fz
+        Vertical load [N].
     """
     v = tyre.values
     pressure_factor = (v["inflation_pressure"] / v["reference_pressure"]) ** v["pressure_exponent"]
@@ -125,7 +145,15 @@ def build_structure(tyre: TyreParameters, fz: float, spin: float) -> Structure:
 
 def lateral_stiffness(tyre: TyreParameters, fz: float) -> float:
     """Static lateral stiffness of the carcass at the contact: sidewall and residual in series
-    with the ring's camber rotation [N/m]."""
+    with the ring's camber rotation [N/m].
+
+    Parameters
+    ----------
+    tyre
+        The tyre.
+    fz
+        Vertical load [N].
+    """
     structure = build_structure(tyre, fz, 0.0)
     force = np.zeros(N_STRUCTURE)
     force[PLATE_Y] = 1.0
@@ -133,7 +161,15 @@ def lateral_stiffness(tyre: TyreParameters, fz: float) -> float:
 
 
 def longitudinal_stiffness(tyre: TyreParameters, fz: float) -> float:
-    """Static longitudinal stiffness of the carcass at the contact, rim held [N/m]."""
+    """Static longitudinal stiffness of the carcass at the contact, rim held [N/m].
+
+    Parameters
+    ----------
+    tyre
+        The tyre.
+    fz
+        Vertical load [N].
+    """
     structure = build_structure(tyre, fz, 0.0)
     force = np.zeros(N_STRUCTURE)
     force[PLATE_X] = 1.0
@@ -141,7 +177,15 @@ def longitudinal_stiffness(tyre: TyreParameters, fz: float) -> float:
 
 
 def yaw_stiffness(tyre: TyreParameters, fz: float) -> float:
-    """Static yaw stiffness of the plate relative to the hub [N m/rad]."""
+    """Static yaw stiffness of the plate relative to the hub [N m/rad].
+
+    Parameters
+    ----------
+    tyre
+        The tyre.
+    fz
+        Vertical load [N].
+    """
     structure = build_structure(tyre, fz, 0.0)
     force = np.zeros(N_STRUCTURE)
     force[PLATE_YAW] = 1.0
@@ -149,6 +193,12 @@ def yaw_stiffness(tyre: TyreParameters, fz: float) -> float:
 
 
 def vertical_stiffness(tyre: TyreParameters) -> float:
-    """Secant vertical stiffness at the reference load: sidewall and footprint in series [N/m]."""
+    """Secant vertical stiffness at the reference load: sidewall and footprint in series [N/m].
+
+    Parameters
+    ----------
+    tyre
+        The tyre.
+    """
     e = scaled_elements(tyre, tyre.values["reference_load"])
     return 1.0 / (1.0 / e["K_sz"] + 1.0 / tyre.values["K_rz"])

@@ -73,6 +73,23 @@ def release_brush(kinematics, flags, pass_energy, i, j, k, mass, base_x, base_y)
     """Take a brush out of the patch; return its elastic and vibration energy [J].
 
     The released tip rings down on its own damper after exit, so this energy is dissipated.
+
+    Parameters
+    ----------
+    kinematics : float64[n_theta, n_y, N_KINEMATICS]
+        Brush states; the brush's is zeroed.
+    flags : int8[n_theta, n_y]
+        Contact flags; the brush's is set OUT.
+    pass_energy : float64[n_theta, n_y]
+        Frictional energy of the current pass [J]; the brush's is zeroed.
+    i, j : int
+        Circumferential index and row of the brush.
+    k : float
+        Its shear stiffness [N/m].
+    mass : float
+        Its tip's modal mass [kg].
+    base_x, base_y : float
+        Velocity of its base over the road [m/s].
     """
     ux = kinematics[i, j, UX]
     uy = kinematics[i, j, UY]
@@ -95,6 +112,19 @@ def end_velocity(sticks, step_vx, step_vy, start_vx, start_vy, base_x, base_y, m
     trapezoidal rule, which keeps the kinetic energy relative to the base exactly); should
     that end velocity point against the step's, the tip has stopped within the step, and
     it ends at rest.
+
+    Parameters
+    ----------
+    sticks : bool
+        Whether the tip stuck through the step.
+    step_vx, step_vy : float
+        Tip velocity through the step [m/s].
+    start_vx, start_vy : float
+        Tip velocity at the step's start [m/s].
+    base_x, base_y : float
+        Velocity of the brush base over the road [m/s].
+    mass : float
+        Modal mass of the tip [kg].
     """
     if sticks:
         return 0.0, 0.0, 0.5 * mass * (start_vx * start_vx + start_vy * start_vy)
@@ -111,7 +141,21 @@ def end_velocity(sticks, step_vx, step_vy, start_vx, start_vy, base_x, base_y, m
 def row_values(pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, x, j):
     """Footprint pressure [Pa] and friction factor [-] at abscissa x in row j, linearly
     interpolated; zero outside the footprint grid. (The brush loop interpolates inline: a
-    call with arrays costs it reference counts; entering brushes, a few per step, use this.)"""
+    call with arrays costs it reference counts; entering brushes, a few per step, use this.)
+
+    Parameters
+    ----------
+    pressure_grid, factor_grid : float64[n_x, n_y]
+        Footprint pressure [Pa] and friction pressure factor [-].
+    grid_x0, grid_dx : float
+        First abscissa and spacing of the footprint grid [m].
+    pressure_scale : float
+        Multiplies the pressure [-].
+    x : float
+        Abscissa [m].
+    j : int
+        Row.
+    """
     position = (x - grid_x0) / grid_dx
     k_low = int(np.floor(position))
     if k_low < 0 or k_low >= pressure_grid.shape[0] - 1:
@@ -124,7 +168,21 @@ def row_values(pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, x, 
 
 @njit(cache=True, error_model="numpy")
 def nominal_pressure(pressure_grid, grid_x0, grid_dx, pressure_scale, x, j):
-    """Footprint pressure at abscissa x in row j, linearly interpolated [Pa]."""
+    """Footprint pressure at abscissa x in row j, linearly interpolated [Pa].
+
+    Parameters
+    ----------
+    pressure_grid : float64[n_x, n_y]
+        Footprint pressure [Pa].
+    grid_x0, grid_dx : float
+        First abscissa and spacing of the footprint grid [m].
+    pressure_scale : float
+        Multiplies the pressure [-].
+    x : float
+        Abscissa [m].
+    j : int
+        Row.
+    """
     position = (x - grid_x0) / grid_dx
     k_low = int(np.floor(position))
     if k_low < 0 or k_low >= pressure_grid.shape[0] - 1:
@@ -220,7 +278,10 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     dt : float
         Step [s].
     friction_code, wear_code : int
-        Law codes; ``friction_params``, ``wear_params`` their packed parameters.
+        Law codes (:data:`parrt.kernels.friction.FRICTION_CODES`,
+        :data:`parrt.kernels.wear.WEAR_CODES`).
+    friction_params, wear_params : float64[:]
+        Their packed parameters (:meth:`parrt.laws.Law.pack`).
     friction_table : float64[:, 2]
         :func:`friction_table` of the friction law.
     rho, land_ratio : float
@@ -248,7 +309,15 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
 
 @njit(cache=True, error_model="numpy")
 def layer_work(n_w, n_y):
-    """Work arrays of :func:`layer_step` for a window of ``n_w`` by ``n_y`` brushes."""
+    """Work arrays of :func:`layer_step` for a window of ``n_w`` by ``n_y`` brushes.
+
+    Parameters
+    ----------
+    n_w
+        Brushes of the window around the belt.
+    n_y
+        Rows.
+    """
     capacity = n_w * n_y
     return (np.empty((capacity, 2), dtype=np.int64), np.empty((SLIDE_FIELDS, capacity)),
             np.empty((SOLVE_WORK_FIELDS, capacity)), np.empty(capacity, dtype=np.int64))

@@ -131,17 +131,60 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
 
     Parameters
     ----------
+    n_steps : int
+        Steps to take.
+    dt : float
+        Step [s].
     rotation : float64[1]
         Spin angle of the belt [rad]; updated.
+    kinematics : float64[n_theta, n_y, N_KINEMATICS]
+        Tip displacement relative to the base [m] and tip velocity over the road [m/s] of
+        every brush of the belt; updated.
+    flags : int8[n_theta, n_y]
+        OUT or IN the patch; updated.
+    pass_energy, wear_mass : float64[n_theta, n_y]
+        Frictional energy of the current pass [J] and accumulated lost mass [kg]; updated.
+    y_position : float64[n_y]
+        Lateral positions of the rows [m].
+    pressure_grid : float64[n_x, n_y]
+        Nominal contact pressure on the footprint grid [Pa].
+    factor_grid : float64[n_x, n_y]
+        :func:`~parrt.kernels.friction.pressure_factor_grid` of the pressure grid [-].
+    grid_x0, grid_dx : float
+        First abscissa and spacing of the footprint grid [m].
+    pressure_scale : float
+        Multiplies the footprint pressure (current load over footprint load) [-].
+    lead_edge, trail_edge, contact_length : float64[n_y]
+        Front and rear ends and length of each row's contact [m].
     edge_band : float
         Width of the sub-stepped band at the patch edges [m].
     band_substeps : int
         With neighbour coupling and more than 1, the brushes within ``band_width`` [m] before
         their row's trailing edge are advanced together in this many sub-steps, their
-        neighbours predicted anew before each (:func:`neighbour_prediction`), and the rest of
-        the patch in one step: near the trailing edge the brushes of a row snap out one after
-        another and move against their neighbours, which a step that holds the neighbours
-        cannot follow (docs/tyre.md, Small slip).
+        neighbours predicted anew before each
+        (:func:`~parrt.kernels.neighbours.neighbour_prediction`), and the rest of the patch in
+        one step: near the trailing edge the brushes of a row snap out one after another and
+        move against their neighbours, which a step that holds the neighbours cannot follow
+        (docs/tyre.md, Small slip).
+    band_width : float
+        Width of that trailing band [m].
+    mass, stiffness, damping, area, width : float64[n_y]
+        Per-row brush modal mass [kg], shear stiffness [N/m], damping [N s/m], rubber area [m2]
+        and rubber width [m].
+    coupling : float64[2]
+        Neighbour springs around and across as fractions of a brush's own stiffness [-]
+        (:func:`parrt.grid.coupling_ratios`).
+    friction_code, wear_code : int
+        Law codes (:data:`parrt.kernels.friction.FRICTION_CODES`,
+        :data:`parrt.kernels.wear.WEAR_CODES`).
+    friction_params : float64[:]
+        Packed friction law parameters (:meth:`parrt.laws.Law.pack`).
+    friction_table : float64[:, 2]
+        :func:`~parrt.kernels.friction.friction_table` of the friction law.
+    wear_params : float64[:]
+        Packed wear law parameters.
+    rho, land_ratio : float
+        Tread density [kg/m3]; rubber share of the nominal area [-].
     window_half_length : float
         Brushes with ``|x|`` below this are examined for contact [m].
     rolling_radius : float
@@ -158,12 +201,15 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         zeros: a rigid carcass).
     displacement, velocity, acceleration : float64[N_STRUCTURE]
         Structural state; updated.
+    mass_matrix, damping_matrix : float64[N_STRUCTURE, N_STRUCTURE]
+        M and C of the ring and plate (C with its gyroscopic terms).
+    effective_inverse : float64[N_STRUCTURE, N_STRUCTURE]
+        Inverse of ``K + 2 C / dt + 4 M / dt**2`` (:meth:`parrt.ring.Structure.effective_inverse`).
     totals_record : float64[n_steps, N_TOTALS]
-        Out: the brush totals of each step.
+        Out: the brush totals of each step
+        (:func:`~parrt.kernels.brush.brush_layer_step`'s ``totals``).
     state_record : float64[n_steps, N_STRUCTURE]
         Out: the structural displacements after each step.
-
-    Other parameters are those of :func:`brush_layer_step` and :func:`newmark_step`.
     """
     n_theta = kinematics.shape[0]
     n_y = kinematics.shape[1]

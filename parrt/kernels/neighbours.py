@@ -31,6 +31,36 @@ def neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position,
     middle [m]; ``member_x``, ``member_travel``, ``band_width`` decide membership as in
     :func:`layer_step`. With ``near_band`` only the columns of the window within one brush of
     the band are predicted (all the band's sub-steps need).
+
+    Parameters
+    ----------
+    old : float64[n_w, n_y, 2]
+        Out: the predicted deflections of the window's brushes [m].
+    kinematics : float64[n_theta, n_y, N_KINEMATICS]
+        Brush states.
+    flags : int8[n_theta, n_y]
+        Contact flags.
+    theta_index : int64[n_w]
+        Circumferential indices of the window's brushes.
+    x_mid : float64[n_w]
+        Their positions at the sub-step's middle [m].
+    y_position : float64[n_y]
+        Lateral positions of the rows [m].
+    slip_x, slip_y : float
+        Velocity of the belt material at the contact centre over the road [m/s].
+    yaw_rate : float
+        Yaw rate of the belt in the patch [rad/s].
+    ahead_band, ahead_out : float
+        How far ahead the brushes in and out of the band are carried [s].
+    member_x : float64[n_w]
+        Positions of the window at the end of the whole step [m].
+    trail_edge : float64[n_y]
+        Trailing edge of each row's contact [m].
+    member_travel, band_width : float
+        How far behind [m] and before [m] its row's trailing edge a
+        brush is in the band.
+    near_band : bool
+        Predict only the columns within one brush of the band.
     """
     n_w = theta_index.shape[0]
     n_y = kinematics.shape[1]
@@ -64,7 +94,35 @@ def mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_posit
     """The neighbours' deflections of a whole step (:func:`layer_step`): each brush's state at
     the step's start carried to mid-step, ``u + dt/2 (v - v_base)`` (exact for a brush that
     stays stuck: Jacobi with this predictor lags by the step squared, not by the step).
-    ``x_mid`` is work space of the window's length."""
+    ``x_mid`` is work space of the window's length.
+
+    Parameters
+    ----------
+    old : float64[n_w, n_y, 2]
+        Out: the predicted deflections of the window's brushes [m].
+    kinematics : float64[n_theta, n_y, N_KINEMATICS]
+        Brush states.
+    flags : int8[n_theta, n_y]
+        Contact flags.
+    theta_index : int64[n_w]
+        Circumferential indices of the window's brushes.
+    x_position : float64[n_w]
+        Their positions at the end of the step [m].
+    y_position : float64[n_y]
+        Lateral positions of the rows [m].
+    slip_x, slip_y : float
+        Velocity of the belt material at the contact centre over the road [m/s].
+    yaw_rate : float
+        Yaw rate of the belt in the patch [rad/s].
+    rolling_speed : float
+        Speed of the belt through the patch [m/s].
+    dt : float
+        Step [s].
+    trail_edge : float64[n_y]
+        Trailing edge of each row's contact [m].
+    x_mid : float64[n_w]
+        Work space.
+    """
     for w in range(theta_index.shape[0]):
         x_mid[w] = x_position[w] + 0.5 * rolling_speed * dt
     neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position, slip_x, slip_y,
