@@ -11,6 +11,8 @@ difference of nearly equal numbers.
 * :mod:`~parrt.kernels.solve`: the sliding-speed solve;
 * :mod:`~parrt.kernels.wear`: wear law codes and formulas;
 * :mod:`~parrt.kernels.neighbours`: the neighbour coupling's predictor;
+* :mod:`~parrt.kernels.patch`: one brush at the patch (footprint values where it is, its
+  release, its end velocity);
 * :mod:`~parrt.kernels.brush`: one step of the brush layer;
 * :mod:`~parrt.kernels.structure`: the ring and plate's Newmark step;
 * :mod:`~parrt.kernels.loop`: the time loop on imposed hub motion.
@@ -24,16 +26,7 @@ the road on the tyre; SI units throughout.
 
 from __future__ import annotations
 
-from parrt.kernels.brush import (
-    EDGE_SUBSTEPS,
-    brush_layer_step,
-    end_velocity,
-    layer_step,
-    layer_work,
-    nominal_pressure,
-    release_brush,
-    row_values,
-)
+from parrt.kernels.brush import EDGE_SUBSTEPS, brush_layer_step, layer_step, layer_work
 from parrt.kernels.friction import (
     COULOMB,
     FRICTION_CODES,
@@ -116,6 +109,7 @@ from parrt.kernels.layout import (
 )
 from parrt.kernels.loop import advance_tyre, band_step
 from parrt.kernels.neighbours import mid_step_neighbours, neighbour_prediction
+from parrt.kernels.patch import end_velocity, nominal_pressure, release_brush, row_values
 from parrt.kernels.solve import (
     BRACKET_LOG_WIDTH,
     SOLVE_MAX_ITERATIONS,

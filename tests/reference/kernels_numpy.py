@@ -10,6 +10,7 @@ the kernels in ``tests/parrt/test_kernel_twins.py``. One twin module per kernel 
 * wear laws (:mod:`parrt.kernels.wear`): :mod:`tests.reference.wear_numpy`;
 * the neighbours' predictor (:mod:`parrt.kernels.neighbours`):
   :mod:`tests.reference.neighbours_numpy`;
+* a brush at the patch (:mod:`parrt.kernels.patch`): :mod:`tests.reference.patch_numpy`;
 * the brush layer (:mod:`parrt.kernels.brush`): :mod:`tests.reference.brush_numpy`;
 * the Newmark step (:mod:`parrt.kernels.structure`): :mod:`tests.reference.structure_numpy`;
 * the time loop (:mod:`parrt.kernels.loop`): :mod:`tests.reference.loop_numpy`.
@@ -54,13 +55,7 @@ from parrt.kernels.layout import (
     VX,
     VY,
 )
-from tests.reference.brush_numpy import (
-    EDGE_SUBSTEPS,
-    brush_layer_step,
-    nominal_pressure,
-    release_brush,
-    release_energy,
-)
+from tests.reference.brush_numpy import EDGE_SUBSTEPS, brush_layer_step
 from tests.reference.friction_numpy import (
     PRESSURE_FLOOR,
     TABLE_LOG_SPEED_MAX,
@@ -78,6 +73,7 @@ from tests.reference.friction_numpy import (
 )
 from tests.reference.loop_numpy import advance_tyre
 from tests.reference.neighbours_numpy import in_band, neighbour_prediction
+from tests.reference.patch_numpy import nominal_pressure, release_brush, release_energy
 from tests.reference.solve_numpy import (
     BRACKET_LOG_WIDTH,
     SOLVE_MAX_ITERATIONS,
