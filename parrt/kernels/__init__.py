@@ -131,6 +131,58 @@ from parrt.kernels.wear import (
     wear_mass_increment,
 )
 
+
+def flush_stale_caches(sources=None, caches=None) -> bool:
+    """Flush the numba cache of every kernel of the package when any of its modules changed.
+
+    numba keys a cached kernel on its own source file only: a kernel of ``brush.py`` that
+    inlined ``wear.py``'s would outlive an edit of ``wear.py`` and run the old law. A digest of
+    all the package's sources, kept beside the cache, tells whether any changed; if so every
+    kernel's cache index is emptied, and each recompiles on its first call. Called on import.
+    (A cache directory that cannot be written leaves numba's own behaviour.)
+
+    Parameters
+    ----------
+    sources : list of pathlib.Path, optional
+        The source files; default the package's modules.
+    caches : list, optional
+        The caches (``cache_path`` and ``flush()``); default those of the package's kernels.
+
+    Returns
+    -------
+    bool
+        Whether the caches were flushed.
+    """
+    import hashlib
+    import sys
+    from pathlib import Path
+
+    if sources is None:
+        sources = sorted(Path(__file__).parent.glob("*.py"))
+    if caches is None:
+        caches = [value._cache for name, module in sys.modules.items()
+                  if name.startswith(__name__ + ".") for value in vars(module).values()
+                  if getattr(value, "_cache", None) is not None
+                  and hasattr(value._cache, "flush")]
+    if not caches:
+        return False
+    digest = hashlib.sha256(b"".join(Path(p).name.encode() + Path(p).read_bytes()
+                                     for p in sources)).hexdigest()
+    try:
+        stamp = Path(caches[0].cache_path) / "parrt_kernels_sources.sha256"
+        if stamp.is_file() and stamp.read_text() == digest:
+            return False
+        for cache in caches:
+            cache.flush()
+        stamp.parent.mkdir(parents=True, exist_ok=True)
+        stamp.write_text(digest)
+    except OSError:
+        return False
+    return True
+
+
+flush_stale_caches()
+
 __all__ = [
     "ARCHARD", "BRACKET_LOG_WIDTH", "COULOMB", "EDGE_SUBSTEPS", "ENERGY_RATE",
     "ENERGY_RATE_EVOLUTION", "FRICTION_CODES", "HUEMER", "IN", "LN10", "NO_FRICTION", "NO_WEAR",
@@ -145,7 +197,8 @@ __all__ = [
     "TOTAL_NUMERICAL_POWER", "TOTAL_SLIDING", "TOTAL_WEAR_MASS", "UX", "UY", "VX", "VY",
     "WEAR_CODES", "W_BELL", "W_BRACKETED", "W_HI", "W_ITERATE", "W_LO", "W_MU", "W_SPEED",
     "W_TOP", "W_Z", "advance_tyre", "band_step", "brush_layer_step", "creep_limited",
-    "end_velocity", "friction_coefficient", "friction_table", "layer_step", "layer_work",
+    "end_velocity", "flush_stale_caches", "friction_coefficient", "friction_table",
+    "layer_step", "layer_work",
     "log_speed_shape", "mid_step_neighbours", "neighbour_prediction", "newmark_step",
     "nominal_pressure", "pressure_factor", "pressure_factor_grid", "release_brush",
     "row_values", "sliding_speed", "solve_sliding_batch", "solve_sliding_speed",

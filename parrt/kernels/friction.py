@@ -52,7 +52,7 @@ def pressure_factor(code, params, pressure):
         return (max(pressure, PRESSURE_FLOOR) / params[4]) ** (-params[5])
     if code == HUEMER:
         return params[5] * (max(pressure, PRESSURE_FLOOR) * 1e-6) ** (params[3] - 1.0) + params[6]
-    if code in (COULOMB, NO_FRICTION):
+    if code == COULOMB or code == NO_FRICTION:  # noqa: SIM109 (numba loops over a tuple's `in`)
         return 1.0
     return np.nan
 
@@ -117,7 +117,8 @@ def speed_independent(code):
     bool
         True for Coulomb and none.
     """
-    return code in (COULOMB, NO_FRICTION)
+    # comparisons, not `in` a tuple, which numba compiles to a loop: this is asked per brush
+    return code == COULOMB or code == NO_FRICTION  # noqa: SIM109
 
 
 @njit(cache=True, error_model="numpy")
@@ -165,7 +166,7 @@ def static_coefficient(code, params, factor):
         return factor * params[0]
     if code == COULOMB:
         return params[0]
-    if code in (HUEMER, NO_FRICTION):
+    if code == HUEMER or code == NO_FRICTION:  # noqa: SIM109 (numba loops over a tuple's `in`)
         return 0.0
     return np.nan
 

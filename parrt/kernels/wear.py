@@ -15,8 +15,6 @@ NO_WEAR, POWER_LAW, POWER_LAW_SLIDING_DISTANCE, ENERGY_RATE, ENERGY_RATE_EVOLUTI
 #: Every wear law code the kernel handles (and the twin, and the registry, declare).
 WEAR_CODES = (NO_WEAR, POWER_LAW, POWER_LAW_SLIDING_DISTANCE, ENERGY_RATE, ENERGY_RATE_EVOLUTION,
               ARCHARD)
-#: The laws that raise the frictional power density to the power ``params[1]``.
-POWER_DENSITY_LAWS = (POWER_LAW, POWER_LAW_SLIDING_DISTANCE, ENERGY_RATE, ENERGY_RATE_EVOLUTION)
 
 
 @njit(cache=True, error_model="numpy")
@@ -95,21 +93,17 @@ def wear_mass_increment(code, params, friction_power, normal_force, area, width,
     if friction_power <= 0.0:
         return 0.0
     power_density = friction_power / area
-    powered = 0.0
-    if code in POWER_DENSITY_LAWS:
-        # one evaluation for all of them: the brush layer inlines this function twice
-        powered = density_power(power_density, params[1])
     if code == POWER_LAW:
-        return params[0] * powered * width * covered_rate * dt
+        return params[0] * density_power(power_density, params[1]) * width * covered_rate * dt
     if code == POWER_LAW_SLIDING_DISTANCE:
-        return params[0] * powered * width * speed * dt
+        return params[0] * density_power(power_density, params[1]) * width * speed * dt
     if code == ENERGY_RATE:
-        return rho * area * params[0] * powered * dt
+        return rho * area * params[0] * density_power(power_density, params[1]) * dt
     if code == ENERGY_RATE_EVOLUTION:
         # the pass energy per rubber area against E_w0 over seed 000's nodal area
         factor = np.tanh(pass_energy / area * params[3] * 0.5
                          * np.log((2.0 - params[4]) / params[4]) / params[2])
-        return rho * area * params[0] * powered * factor * dt
+        return rho * area * params[0] * density_power(power_density, params[1]) * factor * dt
     if code == ARCHARD:
         return rho * params[0] * normal_force * speed * dt
     if code == NO_WEAR:

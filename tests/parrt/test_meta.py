@@ -385,3 +385,36 @@ def test_an_unknown_code_turns_the_time_loop_totals_nan(reference_tyre):
     bad_wear = run(model.friction_code, max(WEAR_CODES) + 1)
     np.testing.assert_array_equal(bad_wear[:, kernels.TOTAL_FY], known[:, kernels.TOTAL_FY])
     assert np.all(np.isnan(bad_wear[5:, kernels.TOTAL_WEAR_MASS]))
+
+
+# --------------------------------------------------------------------------------------------
+# the kernels' cache
+
+
+class FakeCache:
+    """A kernel's cache as :func:`parrt.kernels.flush_stale_caches` sees it."""
+
+    def __init__(self, path):
+        self.cache_path = str(path)
+        self.flushes = 0
+
+    def flush(self):
+        self.flushes += 1
+
+
+def test_kernel_caches_are_flushed_when_any_kernel_module_changes(tmp_path):
+    """numba keys each cached kernel on its own file: an edit of one module must empty the
+    caches of all, since kernels inline their callees from other modules."""
+    sources = [tmp_path / "wear.py", tmp_path / "brush.py"]
+    for path in sources:
+        path.write_text("x = 1\n")
+    caches = [FakeCache(tmp_path / "cache"), FakeCache(tmp_path / "cache")]
+    assert kernels.flush_stale_caches(sources, caches)  # no digest yet
+    assert [c.flushes for c in caches] == [1, 1]
+    assert not kernels.flush_stale_caches(sources, caches)  # nothing changed
+    sources[0].write_text("x = 2\n")  # one module edited: every kernel's cache goes
+    assert kernels.flush_stale_caches(sources, caches)
+    assert [c.flushes for c in caches] == [2, 2]
+    assert not kernels.flush_stale_caches(sources, caches)
+    # the package's own kernels are found, and their digest is current after the import
+    assert not kernels.flush_stale_caches()
