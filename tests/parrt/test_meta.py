@@ -183,15 +183,18 @@ def test_public_functions_document_their_parameters():
     """Every public function of parrt lists every parameter in its docstring, but for the
     listed exceptions, each of which still fails (fixed ones leave the list)."""
     problems = []
-    stale = []
+    still_failing = set()
     for module in all_modules(("parrt",)):
-        stem = module.__name__.rsplit(".", 1)[-1]
-        found = undocumented(module)
-        allowed = UNDOCUMENTED.get(stem, set()) if module.__name__ != "parrt.kernels" else set()
-        problems += [f"{module.__name__}.{name}: {missing}" for name, missing in found.items()
-                     if name not in allowed]
-        stale += [f"{module.__name__}.{name}" for name in allowed if name not in found
-                  and stem in UNDOCUMENTED and module.__file__.endswith(f"{stem}.py")]
+        # modules are listed by file name, wherever the package puts them
+        stem = module.__name__.rsplit(".", 1)[-1] if module.__name__ != "parrt.kernels" else ""
+        allowed = UNDOCUMENTED.get(stem, set())
+        for name, missing in undocumented(module).items():
+            if name in allowed:
+                still_failing.add((stem, name))
+            else:
+                problems.append(f"{module.__name__}.{name}: {missing}")
+    stale = sorted(f"{stem}: {name}" for stem, names in UNDOCUMENTED.items() for name in names
+                   if (stem, name) not in still_failing)
     assert not problems, "parameters missing from docstrings:\n" + "\n".join(problems)
     assert not stale, "documented now, remove from UNDOCUMENTED:\n" + "\n".join(stale)
 
