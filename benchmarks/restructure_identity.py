@@ -21,8 +21,9 @@ commit ``REV``::
     PYTHONPATH=/tmp/old python benchmarks/restructure_identity.py --save /tmp/old.npz
     PYTHONPATH=$PWD python benchmarks/restructure_identity.py --against /tmp/old.npz
 
-The script runs in about a minute after compilation (the first run of each version compiles
-its kernels).
+The script takes about 15 s, most of it compiling the kernels on a version's first run.
+Result on the restructuring of the kernels into a package (5ae7ebb against its successor): 142
+arrays, 240096 values, none differing in any bit.
 """
 
 from __future__ import annotations
