@@ -44,7 +44,12 @@ from parrt import kernels  # noqa: E402
 from parrt.friction import FRICTION_LAWS  # noqa: E402
 from parrt.model import TyreModel  # noqa: E402
 from parrt.parameters import load_tyre  # noqa: E402
-from parrt.rig import RigCondition, simulate, trailing_band  # noqa: E402
+from parrt.rig import RigCondition, simulate, time_step  # noqa: E402
+
+try:  # where the tyre step lives since it has its own module, and before
+    from parrt.stepper import trailing_band
+except ImportError:
+    from parrt.rig import trailing_band
 from parrt.simulate import HubHistory, simulate_history  # noqa: E402
 from parrt.wear import WEAR_LAWS  # noqa: E402
 
@@ -91,8 +96,6 @@ def rig_point(tyre) -> dict[str, np.ndarray]:
     """300 steps of the reference tyre at a combined-slip point from rest."""
     model = TyreModel(tyre)
     condition = RigCondition(20.0, math.radians(3.0), 0.05, math.radians(1.0), 4500.0)
-    from parrt.rig import time_step
-
     dt = time_step(model, condition)
     run = simulate(model, condition, 300 * dt)
     return {"rig/totals": run.totals, "rig/structure": run.structure,

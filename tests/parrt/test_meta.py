@@ -346,7 +346,6 @@ def test_an_unknown_code_turns_the_time_loop_totals_nan(reference_tyre):
     """Through the time loop: an unknown friction or wear code makes the forces or the wear
     NaN (which the rig's finite check reports) where a range test would have given zero."""
     from parrt.model import TyreModel
-    from parrt.rig import trailing_band
 
     model = TyreModel(reference_tyre, pitch=0.01, rows=4)
     grid = model.grid
@@ -372,7 +371,7 @@ def test_an_unknown_code_turns_the_time_loop_totals_nan(reference_tyre):
             n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
             state.wear_mass, grid.y_centres, footprint.pressure, factor, footprint.x0,
             footprint.dx, 1.0, footprint.lead, footprint.trail, footprint.length, 0.0, 1,
-            trailing_band(model, radius), grid.mass, grid.stiffness, grid.damping, grid.area,
+            0.0, grid.mass, grid.stiffness, grid.damping, grid.area,
             grid.width, model.coupling, friction_code, params, table, wear_code,
             model.wear_params, model.rho, model.tyre.values["land_ratio"], -footprint.x0, radius,
             hub_vx, hub_vy, spin, 0.0, True, state.displacement, state.velocity,
