@@ -1,4 +1,4 @@
-"""Pure-numpy twin of the brush layer of :mod:`parrt.kernels`, from its documented algorithm.
+"""Pure-numpy twin of the brush layer, :mod:`parrt.kernels.brush`, from its documented algorithm.
 
 One step of the brushes in the patch window (``brush_layer_step``), vectorised over window
 entries and rows. Per brush, as documented:
@@ -39,85 +39,37 @@ from __future__ import annotations
 
 import numpy as np
 
-from tests.reference.friction_numpy import sliding_speed, static_coefficient
+from parrt.kernels.layout import (
+    IN,
+    N_TOTALS,
+    OUT,
+    TOTAL_CONTACT,
+    TOTAL_DAMPING_POWER,
+    TOTAL_EXIT_ENERGY,
+    TOTAL_FRICTION_POWER,
+    TOTAL_FX,
+    TOTAL_FY,
+    TOTAL_FZ,
+    TOTAL_INPUT_POWER,
+    TOTAL_MX,
+    TOTAL_MZ,
+    TOTAL_NUMERICAL_POWER,
+    TOTAL_SLIDING,
+    TOTAL_WEAR_MASS,
+    UX,
+    UY,
+    VX,
+    VY,
+)
+from tests.reference.friction_numpy import static_coefficient
+from tests.reference.neighbours_numpy import in_band
+from tests.reference.patch_numpy import nominal_pressure, release_energy
+from tests.reference.solve_numpy import sliding_speed
 from tests.reference.wear_numpy import wear_mass_increment
 
-UX, UY, VX, VY = 0, 1, 2, 3
-N_KINEMATICS = 4
-OUT, IN = 0, 1
 EDGE_SUBSTEPS = 2
 ENTRY_MIN_FRACTION = 1e-3
 """An entering brush is advanced for at least this fraction of its sub-step."""
-
-TOTAL_FX, TOTAL_FY, TOTAL_MZ, TOTAL_FZ, TOTAL_MX = 0, 1, 2, 3, 4
-TOTAL_FRICTION_POWER, TOTAL_DAMPING_POWER, TOTAL_EXIT_ENERGY = 5, 6, 7
-TOTAL_WEAR_MASS, TOTAL_SLIDING, TOTAL_CONTACT, TOTAL_INPUT_POWER = 8, 9, 10, 11
-TOTAL_NUMERICAL_POWER = 12
-N_TOTALS = 13
-
-
-def nominal_pressure(pressure_grid: np.ndarray, grid_x0: float, grid_dx: float,
-                     pressure_scale: float, x, j) -> np.ndarray:
-    """Footprint value at abscissae ``x`` in rows ``j``, linearly interpolated along x.
-
-    Parameters
-    ----------
-    pressure_grid : numpy.ndarray
-        ``(n_x, n_y)`` values on the footprint grid (pressure [Pa] or pressure factor).
-    grid_x0, grid_dx : float
-        First abscissa and spacing [m].
-    pressure_scale : float
-        Multiplies the interpolated value.
-    x : array_like
-        Abscissae [m].
-    j : array_like of int
-        Rows (broadcast against ``x``).
-
-    Returns
-    -------
-    numpy.ndarray
-        The interpolated value; 0 outside the grid's first to last node interval.
-    """
-    x, j = np.broadcast_arrays(np.asarray(x, dtype=np.float64), np.asarray(j, dtype=np.int64))
-    position = (x - grid_x0) / grid_dx
-    cell = np.floor(position)
-    valid = (cell >= 0) & (cell < pressure_grid.shape[0] - 1)
-    cell = np.where(valid, cell, 0).astype(np.int64)
-    frac = position - cell
-    value = (1.0 - frac) * pressure_grid[cell, j] + frac * pressure_grid[cell + 1, j]
-    return np.where(valid, pressure_scale * value, 0.0)
-
-
-def release_energy(kinematics, stiffness, mass, base_x, base_y) -> np.ndarray:
-    """Elastic energy of the deflection plus kinetic energy of the tip relative to its base [J].
-
-    Parameters
-    ----------
-    kinematics : array_like
-        ``(..., 4)`` brush states (UX, UY, VX, VY).
-    stiffness, mass : array_like
-        Shear stiffness [N/m] and modal mass [kg].
-    base_x, base_y : array_like
-        Velocity of the brush base over the road [m/s].
-    """
-    kinematics = np.asarray(kinematics, dtype=np.float64)
-    ux, uy = kinematics[..., UX], kinematics[..., UY]
-    rx, ry = kinematics[..., VX] - base_x, kinematics[..., VY] - base_y
-    return 0.5 * stiffness * (ux ** 2 + uy ** 2) + 0.5 * mass * (rx ** 2 + ry ** 2)
-
-
-def release_brush(kinematics: np.ndarray, flags: np.ndarray, pass_energy: np.ndarray, i, j,
-                  k, mass, base_x, base_y) -> np.ndarray:
-    """Take brushes ``(i, j)`` (distinct pairs) out of the patch; return their energies [J].
-
-    Their state, pass energy and flag are reset (OUT) in place.
-    """
-    i, j = np.broadcast_arrays(np.asarray(i, dtype=np.int64), np.asarray(j, dtype=np.int64))
-    energy = release_energy(kinematics[i, j], k, mass, base_x, base_y)
-    kinematics[i, j] = 0.0
-    pass_energy[i, j] = 0.0
-    flags[i, j] = OUT
-    return energy
 
 
 def _neighbour_sums(start: np.ndarray, theta_index: np.ndarray, n_theta: int
@@ -140,29 +92,6 @@ def _neighbour_sums(start: np.ndarray, theta_index: np.ndarray, n_theta: int
         present = other >= 0
         around[present] += start[other[present]]
     return around, across, count
-
-
-def in_band(member_x, trail, member_travel: float, band_width: float) -> np.ndarray:
-    """Window x rows: whether each brush is in the trailing band (as `kernels.layer_step`)."""
-    x = np.asarray(member_x, dtype=np.float64)[:, None]
-    return (trail - member_travel < x) & (x < trail + band_width)
-
-
-def neighbour_prediction(kinematics, flags, theta_index, x_mid, y_position, slip_x, slip_y,
-                         yaw_rate, ahead_band, ahead_out, member_x, trail_edge, member_travel,
-                         band_width) -> np.ndarray:
-    """Twin of :func:`parrt.kernels.neighbour_prediction`, returned (window x rows x 2)."""
-    kin = kinematics[theta_index].astype(np.float64)
-    flag = flags[theta_index]
-    n_w, n_y = kin.shape[:2]
-    trail = np.broadcast_to(np.asarray(trail_edge, dtype=np.float64)[None, :], (n_w, n_y))
-    ahead = np.where(in_band(member_x, trail, member_travel, band_width), ahead_band,
-                     ahead_out)[..., None]
-    base = np.stack([np.broadcast_to(slip_x - yaw_rate * np.asarray(y_position)[None, :],
-                                     (n_w, n_y)),
-                     np.broadcast_to(slip_y + yaw_rate * np.asarray(x_mid)[:, None],
-                                     (n_w, n_y))], axis=-1)
-    return np.where((flag != OUT)[..., None], kin[..., :2] + ahead * (kin[..., 2:] - base), 0.0)
 
 
 def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_position,
