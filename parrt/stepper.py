@@ -47,25 +47,63 @@ class StepTimes:
 
 
 def footprint_load(fz: float) -> float:
-    """The load [N] on the ``LOAD_STEP`` grid at which the footprint for load ``fz`` [N] is
-    solved (at least one grid step); :func:`advance` scales its pressure to ``fz``."""
+    """The load on the ``LOAD_STEP`` grid at which the footprint for load ``fz`` is solved (at
+    least one grid step); :func:`advance` scales its pressure to ``fz``.
+
+    Parameters
+    ----------
+    fz : float
+        Load on the tyre [N].
+
+    Returns
+    -------
+    float
+        The nearest load on the grid, at least ``LOAD_STEP`` [N].
+    """
     return max(LOAD_STEP * round(fz / LOAD_STEP), LOAD_STEP)
 
 
 def spin_on_grid(spin: float) -> float:
-    """The spin rate [rad/s] on the ``SPIN_STEP`` grid nearest to ``spin`` [rad/s]: the ring's
-    gyroscopic terms change little over a step of the grid, and stepping matrices on it are
-    reused from step to step."""
+    """The spin rate on the ``SPIN_STEP`` grid nearest to ``spin``: the ring's gyroscopic terms
+    change little over a step of the grid, and stepping matrices on it are reused from step to
+    step.
+
+    Parameters
+    ----------
+    spin : float
+        Wheel spin [rad/s].
+
+    Returns
+    -------
+    float
+        The nearest spin rate on the grid [rad/s].
+    """
     return SPIN_STEP * round(spin / SPIN_STEP)
 
 
 def step_size(model: TyreModel, fz: float, spin: float,
               steps_per_pitch: int = STEPS_PER_PITCH) -> float:
-    """The tyre's own step [s]: the belt moves ``1/steps_per_pitch`` of a brush pitch at the
-    rolling radius under load ``fz`` [N] and spin ``spin`` [rad/s], at most ``MAX_STEP``.
+    """The tyre's own step: the belt moves ``1/steps_per_pitch`` of a brush pitch at the
+    rolling radius, at most ``MAX_STEP``.
 
     A whole number of steps per pitch makes the steady state exactly periodic in steps, so
     averages over whole pitches carry no phase error.
+
+    Parameters
+    ----------
+    model : TyreModel
+        The tyre (its rolling radius and number of brushes round the belt).
+    fz : float
+        Load [N], which sets the rolling radius.
+    spin : float
+        Wheel spin [rad/s]; at standstill the step is ``MAX_STEP / steps_per_pitch``.
+    steps_per_pitch : int
+        Steps while a brush moves one pitch [-].
+
+    Returns
+    -------
+    float
+        The step [s].
     """
     radius = model.rolling_radius(fz)
     rolling = abs(spin) * radius
@@ -76,20 +114,42 @@ def step_size(model: TyreModel, fz: float, spin: float,
 
 
 def step_count(interval: float, largest: float, *, slack: float = 1e-9) -> int:
-    """The fewest steps, at least one, into which ``interval`` [s] divides with none longer
-    than ``largest`` [s].
+    """The fewest steps, at least one, into which ``interval`` divides with none longer than
+    ``largest``.
 
-    ``slack`` [-] is how far ``interval / largest`` may exceed a whole number before another
-    step is added: an interval that is a whole number of the largest steps up to round-off then
-    takes that number. Simulation mode passes 0 (its chunks, and the figures measured with
-    them, take one step more in that case).
+    Parameters
+    ----------
+    interval : float
+        The time to cover [s].
+    largest : float
+        The longest step allowed [s], > 0.
+    slack : float
+        How far ``interval / largest`` may exceed a whole number before another step is added
+        [-]: an interval that is a whole number of the largest steps up to round-off then takes
+        that number. Simulation mode passes 0 (its chunks, and the figures measured with them,
+        take one step more in that case).
+
+    Returns
+    -------
+    int
+        The number of steps, >= 1.
     """
     return max(int(math.ceil(interval / largest - slack)), 1)
 
 
 def start_under_load(model: TyreModel, state: TyreState, fz: float) -> None:
     """Put a tyre that has never carried load (ring height zero) at its static deflection
-    under load ``fz`` [N], at rest; a tyre already under load is left as it is."""
+    under load ``fz``, at rest; a tyre already under load is left as it is.
+
+    Parameters
+    ----------
+    model : TyreModel
+        The tyre (its ring and plate structure at the load).
+    state : TyreState
+        The tyre's state; its ring and plate displacements [m, rad] are set in place.
+    fz : float
+        Load [N].
+    """
     if state.displacement[RING_Z] != 0.0:
         return
     force = np.zeros(N_STRUCTURE)
@@ -98,27 +158,65 @@ def start_under_load(model: TyreModel, state: TyreState, fz: float) -> None:
 
 
 def edge_band(model: TyreModel, travel: float) -> float:
-    """Width of the sub-stepped band inside each patch edge [m].
+    """Width of the sub-stepped band inside each patch edge.
 
     Inside an edge the friction limit rises from zero with the pressure: at a distance ``s``
-    from the edge it changes by about ``travel / s`` while the belt moves on by ``travel`` [m]
-    in a step. The band is where that exceeds ``1 / EDGE_SUBSTEPS``, ``EDGE_SUBSTEPS * travel``
+    from the edge it changes by about ``travel / s`` while the belt moves on by ``travel`` in a
+    step. The band is where that exceeds ``1 / EDGE_SUBSTEPS``, ``EDGE_SUBSTEPS * travel``
     wide, and never wider than the pressure ramp, twice the tread depth over which the tread
     spreads the belt's edge load (:func:`parrt.footprint.taper`).
+
+    Parameters
+    ----------
+    model : TyreModel
+        The tyre (its tread depth).
+    travel : float
+        How far the belt moves in one step [m]; its sign does not matter.
+
+    Returns
+    -------
+    float
+        The band's width [m].
     """
     return min(2.0 * model.tyre.values["tread_depth"], kernels.EDGE_SUBSTEPS * abs(travel))
 
 
 def trailing_band(model: TyreModel, radius: float) -> float:
-    """Width of the trailing band that ``trailing_substeps`` advances together [m]:
-    ``TRAILING_BAND_PITCHES`` brush pitches in the patch, at the rolling radius ``radius``
-    [m]."""
+    """Width of the trailing band that ``trailing_substeps`` advances together:
+    ``TRAILING_BAND_PITCHES`` brush pitches in the patch.
+
+    Parameters
+    ----------
+    model : TyreModel
+        The tyre (its number of brushes round the belt).
+    radius : float
+        Rolling radius [m].
+
+    Returns
+    -------
+    float
+        The band's width [m].
+    """
     return TRAILING_BAND_PITCHES * 2.0 * math.pi * radius / model.grid.n_theta
 
 
-def to_wheel_frame(fx_plate, fy_plate, plate_yaw):
-    """Rotate contact forces [N] from the (yawed) plate's axes to the wheel's (ISO W) axes;
-    ``plate_yaw`` [rad] is the plate's yaw relative to the hub. Scalars or arrays."""
+def to_wheel_frame(fx_plate: float | np.ndarray, fy_plate: float | np.ndarray,
+                   plate_yaw: float | np.ndarray) -> tuple[float | np.ndarray,
+                                                           float | np.ndarray]:
+    """Rotate contact forces from the (yawed) plate's axes to the wheel's (ISO W) axes.
+
+    Parameters
+    ----------
+    fx_plate, fy_plate : float or numpy.ndarray
+        Longitudinal and lateral force in the plate's axes [N].
+    plate_yaw : float or numpy.ndarray
+        The plate's yaw relative to the hub [rad].
+
+    Returns
+    -------
+    (float or numpy.ndarray, float or numpy.ndarray)
+        Longitudinal and lateral force in the wheel's axes [N], scalars or arrays as given.
+    """
     cos_yaw, sin_yaw = np.cos(plate_yaw), np.sin(plate_yaw)
     return (fx_plate * cos_yaw - fy_plate * sin_yaw, fx_plate * sin_yaw + fy_plate * cos_yaw)
 

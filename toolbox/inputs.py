@@ -49,7 +49,22 @@ class InputError(ValueError):
 
 
 def closest(name: str, candidates: Iterable[str], n: int = 3) -> list[str]:
-    """Return up to ``n`` candidates that look like ``name`` (typos, case)."""
+    """Return up to ``n`` candidates that look like ``name`` (typos, case).
+
+    Parameters
+    ----------
+    name : str
+        The name given.
+    candidates : iterable of str
+        The valid names.
+    n : int
+        The most names to return.
+
+    Returns
+    -------
+    list of str
+        The closest candidates, closest first; empty when none is near.
+    """
     pool = list(candidates)
     lowered = {c.lower(): c for c in pool}
     hits = difflib.get_close_matches(name.lower(), list(lowered), n=n, cutoff=0.5)
@@ -57,7 +72,23 @@ def closest(name: str, candidates: Iterable[str], n: int = 3) -> list[str]:
 
 
 def load_yaml(path: str | Path) -> Any:
-    """Load a YAML file keeping line numbers (ruamel round-trip mappings carry ``.lc``)."""
+    """Load a YAML file keeping line numbers (ruamel round-trip mappings carry ``.lc``).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The YAML file, UTF-8 encoded, holding a mapping at the top level.
+
+    Returns
+    -------
+    ruamel.yaml.comments.CommentedMap
+        The file's top-level mapping.
+
+    Raises
+    ------
+    InputError
+        If the file is missing, not UTF-8, not valid YAML, empty or not a mapping.
+    """
     path = Path(path)
     if not path.is_file():
         raise InputError("file not found", file=path)
@@ -93,7 +124,15 @@ def _yaml_kind(value: Any) -> str:
 
 
 def key_line(mapping: Any, key: str) -> int | None:
-    """Line (1-based) of ``key`` in a ruamel mapping, or None when unknown."""
+    """Line (1-based) of ``key`` in a ruamel mapping, or None when unknown.
+
+    Parameters
+    ----------
+    mapping : Any
+        A mapping read by :func:`load_yaml` (any other object gives None).
+    key : str
+        The key.
+    """
     lc = getattr(mapping, "lc", None)
     if lc is None:
         return None
@@ -104,13 +143,31 @@ def key_line(mapping: Any, key: str) -> int | None:
 
 
 def mapping_line(mapping: Any) -> int | None:
-    """Line (1-based) where a ruamel mapping starts, or None."""
+    """Line (1-based) where a ruamel mapping starts, or None.
+
+    Parameters
+    ----------
+    mapping : Any
+        A mapping read by :func:`load_yaml` (any other object gives None).
+    """
     lc = getattr(mapping, "lc", None)
     return lc.line + 1 if lc is not None else None
 
 
 def require_mapping(value: Any, *, file: str | Path | None, key: str, line: int | None) -> Mapping:
-    """Raise unless ``value`` is a mapping."""
+    """Return ``value`` if it is a mapping, or raise an :class:`InputError`.
+
+    Parameters
+    ----------
+    value : Any
+        The value read.
+    file : str or pathlib.Path or None
+        The file the value came from, for the message.
+    key : str
+        The key the value was read under, for the message.
+    line : int or None
+        The key's line in the file (1-based), for the message.
+    """
     if not isinstance(value, Mapping):
         raise InputError(f"got {type(value).__name__}", file=file, key=key, line=line,
                          expected="a mapping of names to values")
@@ -119,7 +176,26 @@ def require_mapping(value: Any, *, file: str | Path | None, key: str, line: int 
 
 def check_keys(mapping: Mapping, allowed: Iterable[str], *, file: str | Path | None,
                section: str, required: Iterable[str] = ()) -> None:
-    """Unknown keys are errors (with the nearest valid name); missing required keys too."""
+    """Unknown keys are errors (with the nearest valid name); missing required keys too.
+
+    Parameters
+    ----------
+    mapping : Mapping
+        The mapping read.
+    allowed : iterable of str
+        The keys it may hold.
+    file : str or pathlib.Path or None
+        The file it came from, for the message.
+    section : str
+        Prefix of its keys in the message (``"tyre."``, or ``""`` at the top level).
+    required : iterable of str
+        The keys it must hold.
+
+    Raises
+    ------
+    InputError
+        On the first unknown or missing key.
+    """
     allowed = list(allowed)
     for key in mapping:
         if key not in allowed:
@@ -134,7 +210,24 @@ def check_keys(mapping: Mapping, allowed: Iterable[str], *, file: str | Path | N
 
 
 def as_float(value: Any, *, file: str | Path | None, key: str, line: int | None) -> float:
-    """Convert a YAML scalar to float, or raise naming the key."""
+    """Convert a YAML scalar to float, or raise naming the key.
+
+    Parameters
+    ----------
+    value : Any
+        The value read; an integer or a float, finite (a boolean is not a number here).
+    file : str or pathlib.Path or None
+        The file the value came from, for the message.
+    key : str
+        The key the value was read under, for the message.
+    line : int or None
+        The key's line in the file (1-based), for the message.
+
+    Returns
+    -------
+    float
+        The value, in the unit it was given in.
+    """
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise InputError(f"got {value!r}", file=file, key=key, line=line, expected="a number")
     try:
@@ -149,7 +242,21 @@ def as_float(value: Any, *, file: str | Path | None, key: str, line: int | None)
 
 def read_text(mapping: Mapping, key: str, default: str, *, file: str | Path | None,
               what: str = "a name") -> str:
-    """``mapping[key]`` as non-empty text (a name, a description), or ``default`` if absent."""
+    """``mapping[key]`` as non-empty text (a name, a description), or ``default`` if absent.
+
+    Parameters
+    ----------
+    mapping : Mapping
+        The mapping read.
+    key : str
+        The key of the text.
+    default : str
+        The text when the key is absent.
+    file : str or pathlib.Path or None
+        The file the mapping came from, for the message.
+    what : str
+        What the text is, for the message (``"a name"``).
+    """
     if key not in mapping:
         return default
     value = mapping[key]

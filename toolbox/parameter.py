@@ -42,7 +42,19 @@ class Parameter:
 
     def check(self, value: float, *, file: str | Path | None = None, key: str | None = None,
               line: int | None = None) -> float:
-        """Return ``value`` or raise naming the parameter and its bounds."""
+        """Return ``value`` or raise naming the parameter and its bounds.
+
+        Parameters
+        ----------
+        value : float
+            The value, in the parameter's unit.
+        file : str or pathlib.Path or None
+            The file the value was read from, for the message.
+        key : str or None
+            The key it was read under, for the message; default the parameter's name.
+        line : int or None
+            The key's line in the file (1-based), for the message.
+        """
         if not (self.lower <= value <= self.upper):
             unit = "" if self.unit == "1" else f" {self.unit}"
             raise InputError(

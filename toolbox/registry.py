@@ -28,7 +28,13 @@ class Registry(Generic[T]):
         self._entries: dict[str, T] = {}
 
     def register(self, name: str) -> Callable[[T], T]:
-        """Decorator that adds an entry under ``name``; duplicate names are programming errors."""
+        """Decorator that adds an entry under ``name``; duplicate names are programming errors.
+
+        Parameters
+        ----------
+        name : str
+            The entry's name, unique in the slot.
+        """
 
         def add(entry: T) -> T:
             if name in self._entries:
@@ -43,7 +49,19 @@ class Registry(Generic[T]):
 
     def get(self, name: str, *, file: str | None = None, key: str | None = None,
             line: int | None = None) -> T:
-        """Return the entry ``name`` or raise an :class:`InputError` listing the closest names."""
+        """Return the entry ``name`` or raise an :class:`InputError` listing the closest names.
+
+        Parameters
+        ----------
+        name : str
+            The entry's name.
+        file : str or None
+            The file the name was read from, for the message.
+        key : str or None
+            The key it was read under, for the message.
+        line : int or None
+            The key's line in the file (1-based), for the message.
+        """
         try:
             return self._entries[name]
         except KeyError:

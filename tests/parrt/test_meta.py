@@ -2,10 +2,10 @@
 
 * Every slot of physics has a ``none`` entry that switches it off, and every registry is
   classified as physics or not, so that a new one cannot slip past.
-* Every public function and method of :mod:`parrt` documents each of its parameters in a
-  numpydoc ``Parameters`` section (the modules that are being restructured elsewhere are listed
-  function by function in :data:`UNDOCUMENTED`, and an entry that has been fixed or removed
-  fails the test, so the list only shrinks).
+* Every public function and method of :mod:`parrt` and :mod:`toolbox` documents each of its
+  parameters in a numpydoc ``Parameters`` section (the exceptions are listed function by
+  function in :data:`UNDOCUMENTED`, and an entry that has been fixed or removed fails the test,
+  so the list only shrinks).
 * Every law code is declared once and handled everywhere: the codes of the registry's entries,
   of the kernels and of the numpy twins are the same set, each code gives finite values through
   the numba kernels that agree with the twins', and a code that is not declared gives NaN in the
@@ -30,7 +30,9 @@ from parrt.kernels.wear import WEAR_CODES
 from parrt.wear import WEAR_LAWS
 from tests.reference import friction_numpy, solve_numpy, wear_numpy
 
-PACKAGES = ("parrt", "vehicle", "tracks", "wearmaps", "scenarios", "diagnose")
+PACKAGES = ("parrt", "toolbox", "vehicle", "tracks", "wearmaps", "scenarios", "diagnose")
+# packages whose public functions must document every parameter
+DOCUMENTED = ("parrt", "toolbox")
 # registries by slot: those of physics must offer "none"; the others hold no physics to switch
 PHYSICS_SLOTS = {"friction law", "wear law", "footprint model", "profile feedback"}
 OTHER_SLOTS = {
@@ -38,13 +40,11 @@ OTHER_SLOTS = {
     "coupling mode": "how the car and its tyres are run together",
     "channel": "names of recorded quantities",
 }
-# public functions of parrt whose parameters are not all documented yet, by module file name:
-# modules being restructured in parallel (the tyre stepper: rig, simulate, model, testrig; the
-# generic toolbox: inputs, files, registry, parameters, laws)
+# public functions of parrt and toolbox whose parameters are not all documented yet, by module
+# file name (the modules the tyre stepper and the toolbox package restructured)
 UNDOCUMENTED = {
-    "rig": {"RigCondition.spin", "RigRun.column", "edge_band", "patch_pitch_steps",
-            "relaxation_length", "steady_state", "step_response", "time_step", "to_wheel_frame",
-            "trailing_band"},
+    "rig": {"RigCondition.spin", "RigRun.column", "patch_pitch_steps", "relaxation_length",
+            "steady_state", "step_response", "time_step"},
     "simulate": {"HubHistory.from_vehicle_run", "history_dataset", "slip_stiffness_estimate"},
     "model": {"TyreModel.camber_yaw_rate", "TyreModel.factor_grid", "TyreModel.footprint",
               "TyreModel.footprint_tilt", "TyreModel.patch_compression",
@@ -54,11 +54,8 @@ UNDOCUMENTED = {
                 "characterise_camber", "mirror_symmetric", "relaxation_lengths"},
     "files": {"atomic_output", "check_output_directory", "compressed_encoding",
               "remove_stale_temporaries", "write_netcdf"},
-    "inputs": {"as_float", "check_keys", "closest", "key_line", "load_yaml", "mapping_line",
-               "read_text", "require_mapping"},
-    "parameters": {"Parameter.check", "TyreParameters.from_dict", "TyreParameters.replace",
+    "parameters": {"TyreParameters.from_dict", "TyreParameters.replace",
                    "TyreParameters.with_law", "law_registry", "read_parameter"},
-    "registry": {"Registry.get", "Registry.register"},
 }
 
 
@@ -180,11 +177,11 @@ def test_documented_parameters_parser():
 
 
 def test_public_functions_document_their_parameters():
-    """Every public function of parrt lists every parameter in its docstring, but for the
-    listed exceptions, each of which still fails (fixed ones leave the list)."""
+    """Every public function of parrt and toolbox lists every parameter in its docstring, but
+    for the listed exceptions, each of which still fails (fixed ones leave the list)."""
     problems = []
     still_failing = set()
-    for module in all_modules(("parrt",)):
+    for module in all_modules(DOCUMENTED):
         # modules are listed by file name, wherever the package puts them
         stem = module.__name__.rsplit(".", 1)[-1] if module.__name__ != "parrt.kernels" else ""
         allowed = UNDOCUMENTED.get(stem, set())
