@@ -157,7 +157,7 @@ def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
 @app.command("check")
 def check(file: Path = typer.Argument(..., help="a run or drive scenario, or a tyre, vehicle "
                                       "or track file"),
-          workers: int = typer.Option(default_workers(), "--workers", min=1,
+          workers: int = typer.Option(default_workers(), "--workers", min=1, metavar="N",
                                       help=WORKERS_HELP + ", for the estimate"),
           ) -> None:
     """Validate every file FILE reaches (nothing is run) and estimate what a run would cost."""

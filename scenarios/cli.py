@@ -7,14 +7,58 @@ in their own modules and register themselves on :data:`app`.
 
 from __future__ import annotations
 
+import re
 import sys
 
 import typer
+from typer.core import TyperCommand, TyperGroup
 
 from parrt.inputs import InputError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="parrt: rigid-ring brush tyre model for tyre wear prediction.")
+
+def _paragraphs(text: str | None) -> str | None:
+    """Help text with the line breaks of the source joined within each paragraph: the help
+    is wrapped to the terminal, never broken where the docstring happened to be."""
+    if not text:
+        return text
+    return re.sub(r"(?<!\n)\n(?!\n)", " ", text)
+
+
+class _TidyHelp:
+    """Help of a command or group as a reader wants it: paragraphs wrapped to the terminal and
+    ``--help`` shown as the flag it is (no type placeholder)."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs["help"] = _paragraphs(kwargs.get("help"))
+        kwargs["short_help"] = _paragraphs(kwargs.get("short_help"))
+        super().__init__(*args, **kwargs)
+
+    def get_help_option(self, ctx):
+        option = super().get_help_option(ctx)
+        if option is not None:
+            # a flag takes no value: an empty metavar keeps the help free of ``<bool>``
+            option.metavar = ""
+        return option
+
+
+class _Command(_TidyHelp, TyperCommand):
+    pass
+
+
+class _Group(_TidyHelp, TyperGroup):
+    pass
+
+
+class _App(typer.Typer):
+    """:class:`typer.Typer` whose commands have the tidy help of :class:`_TidyHelp`."""
+
+    def command(self, *args, **kwargs):
+        kwargs.setdefault("cls", _Command)
+        return super().command(*args, **kwargs)
+
+
+app = _App(add_completion=False, no_args_is_help=True, cls=_Group,
+           help="parrt: rigid-ring brush tyre model for tyre wear prediction.")
 
 
 def _version(value: bool) -> None:
@@ -75,4 +119,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # ``python -m scenarios.cli``: the command modules register on ``scenarios.cli.app``, which
+    # is not this ``__main__`` module's copy, so run that module's entry point
+    from scenarios.cli import main as _main
+
+    sys.exit(_main())

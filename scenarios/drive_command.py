@@ -183,7 +183,7 @@ def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
           strict: bool = typer.Option(False, "--strict", metavar="",
                                       help="a section the car cannot follow is an error"),
           plots: bool = typer.Option(True, "--plots/--no-plots", metavar="", help="draw the plots"),
-          workers: int = typer.Option(default_workers(), "--workers", min=1,
+          workers: int = typer.Option(default_workers(), "--workers", min=1, metavar="N",
                                       help=WORKERS_HELP + ", for the tyre table"),
           ) -> None:
     """Drive the car over the track: check the track, run, write vehicle_run.nc and plots."""

@@ -15,7 +15,7 @@ def default_workers() -> int:
     return min(2, os.cpu_count() or 1)
 
 
-WORKERS_HELP = "worker processes (at least 1)"
+WORKERS_HELP = "worker processes"
 
 
 def interactive() -> bool:

@@ -266,10 +266,11 @@ def route_command(
         route: Path = typer.Argument(..., help="route: .csv, .nc, track or drive scenario "
                                      ".yaml"),
         output: Path = typer.Option(..., "-o", "--output", help="directory for route_wear.nc"),
-        maps: list[Path] = typer.Option(..., "--map", help="wear_map.nc, or results.nc files "
-                                        "(repeat --map) to build it from"),
-        laps: int = typer.Option(1, "--laps", min=1, help="times the route is driven"),
-        workers: int = typer.Option(default_workers(), "--workers", min=1,
+        maps: list[Path] = typer.Option(..., "--map", metavar="FILE",
+                                        help="wear_map.nc, or results.nc files (repeat --map) "
+                                        "to build it from"),
+        laps: int = typer.Option(1, "--laps", min=1, metavar="N", help="times the route is driven"),
+        workers: int = typer.Option(default_workers(), "--workers", min=1, metavar="N",
                                     help=WORKERS_HELP + ", for a tyre table if a drive "
                                     "scenario needs one"),
 ) -> None:

@@ -14,7 +14,7 @@ from scenarios.progress import WORKERS_HELP, StageProgress, default_workers
 @app.command("run")
 def run(scenario: Path = typer.Argument(..., help="wear scenario YAML"),
         output: Path = typer.Option(..., "-o", "--output", help="directory for the results"),
-        workers: int = typer.Option(default_workers(), min=1,
+        workers: int = typer.Option(default_workers(), min=1, metavar="N",
                                     help=WORKERS_HELP + ", for the tyre table and the wheels"),
         ) -> None:
     """Characterise the tyre (cached), drive the car, run the brush tyre on every wheel (two-stage

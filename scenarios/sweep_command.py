@@ -123,9 +123,9 @@ def _report(sweep, combined, summary: dict, path: Path) -> Path:
 def sweep_command(
         scenario: Path = typer.Argument(..., help="run scenario YAML with a sweep: section"),
         output: Path = typer.Option(..., "-o", "--output", help="directory for the results"),
-        workers: int = typer.Option(default_workers(), "--workers", min=1,
+        workers: int = typer.Option(default_workers(), "--workers", min=1, metavar="N",
                                     help=WORKERS_HELP + ", one case each"),
-        scheduler: str = typer.Option(None, "--scheduler",
+        scheduler: str = typer.Option(None, "--scheduler", metavar="ADDRESS",
                                       help="address of a Dask scheduler (tcp://host:8786) to "
                                       "run the cases on its workers"),
 ) -> None:

@@ -68,11 +68,12 @@ def testrig(
     output: Path = typer.Option(..., "-o", "--output", help="directory for the results"),
     quick: bool = typer.Option(False, metavar="",
                                help="coarse grid (3 loads, camber 0) for a first look"),
-    workers: int = typer.Option(default_workers(), min=1, help=WORKERS_HELP + ", over the loads"),
+    workers: int = typer.Option(default_workers(), min=1, metavar="N",
+                                 help=WORKERS_HELP + ", over the loads"),
     cache: bool = typer.Option(True, metavar="",
                                help="reuse a verified cached table of the same tyre"),
-    loads: str = typer.Option("", help="comma-separated vertical loads [N] instead of the "
-                                       "grid's"),
+    loads: str = typer.Option("", metavar="FZ,...",
+                              help="comma-separated vertical loads [N] instead of the grid's"),
 ) -> None:
     """Characterise a tyre on the test rig: writes DIR/tyre_table.nc and its diagrams."""
     from parrt.datasets import write_atomic
