@@ -67,30 +67,59 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
             os.remove(temporary)
 
 
+# text variables longer than this (a label per time sample) are stored as deflated character
+# arrays; shorter ones (wheel and section names) stay variable-length strings, as readers expect
+LONG_TEXT = 64
+
+
 def compressed_encoding(data: xr.Dataset, level: int = 4) -> dict[str, dict]:
     """netCDF encoding that deflates every numeric variable (zlib with byte shuffle).
 
-    Lossless: values read back bit for bit. Text and object variables are left as they are,
-    since netCDF4 cannot deflate variable-length strings.
+    Lossless: values read back bit for bit. Long text variables (more than ``LONG_TEXT``
+    labels, e.g. the track section at every sample) become deflated character arrays, which
+    read back as the same strings (as an object array); short ones are left as they are, since
+    netCDF4 cannot deflate variable-length strings. Every variable is one chunk: the series
+    are read whole, and one chunk deflates better than several (measured on results.nc).
     """
     encoding = {}
     for name, variable in data.variables.items():
-        if variable.dtype.kind in "fiub" and variable.ndim > 0:
+        if variable.ndim == 0:
+            continue
+        if variable.dtype.kind in "fiub":
             encoding[name] = {"zlib": True, "complevel": level, "shuffle": True}
+        elif variable.dtype.kind in "OUS" and variable.size > LONG_TEXT and _all_text(variable):
+            encoding[name] = {"dtype": "S1", "zlib": True, "complevel": level, "shuffle": True}
     return encoding
+
+
+def _all_text(variable: xr.Variable) -> bool:
+    """Whether every element is a string (an object array may hold anything)."""
+    if variable.dtype.kind in "US":
+        return True
+    return all(isinstance(item, str) for item in variable.values.ravel())
+
+
+def netcdf_to(data: xr.Dataset, path: str | Path) -> Path:
+    """Write ``data`` to ``path`` with :func:`compressed_encoding`, whatever layout its
+    variables were read with (not atomic: :func:`write_netcdf` is)."""
+    data = data.copy()
+    for variable in data.variables.values():
+        # layout read from an earlier file (contiguous storage, its chunks, its compression)
+        # would clash with deflation; the new file chooses its own
+        for key in ("contiguous", "chunksizes", "original_shape", "source", "zlib",
+                    "complevel", "shuffle", "compression", "fletcher32", "dtype"):
+            if key == "dtype" and variable.dtype.kind not in "OUS":
+                continue  # a packed or narrowed numeric dtype is the data's own choice
+            variable.encoding.pop(key, None)
+    data.to_netcdf(path, engine="netcdf4", encoding=compressed_encoding(data))
+    return Path(path)
 
 
 def write_netcdf(data: xr.Dataset, path: str | Path) -> Path:
     """Write ``data`` to ``path`` compressed and atomically (temporary name, then rename)."""
     path = Path(path)
-    data = data.copy()
-    for variable in data.variables.values():
-        # layout read from an earlier file (contiguous storage, its chunks) would clash with
-        # deflation; the new file chooses its own
-        for key in ("contiguous", "chunksizes", "original_shape", "source"):
-            variable.encoding.pop(key, None)
     with atomic_output(path) as temporary:
-        data.to_netcdf(temporary, engine="netcdf4", encoding=compressed_encoding(data))
+        netcdf_to(data, temporary)
     return path
 
 

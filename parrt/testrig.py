@@ -15,17 +15,18 @@ from collections.abc import Callable
 from concurrent.futures import as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from parrt import __version__
-from parrt.datasets import read_verified, tyre_table_dataset, write_atomic
-from parrt.kernels import TOTAL_FX
-from parrt.model import TyreModel
 from parrt.parameters import TyreParameters
-from parrt.processes import worker_pool
-from parrt.rig import RigCondition, steady_state, step_response, time_step
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+# the rig, the model, its kernels and xarray are imported where a table is built or read:
+# the cache's key and place (`parrt check`) need none of them
 
 
 @dataclass(frozen=True)
@@ -95,6 +96,9 @@ def characterise_camber(tyre: TyreParameters, grid: TableGrid, fz: float, camber
     """
     if mirror and camber < 0.0:
         raise ValueError("negative cambers follow from mirror symmetry; characterise >= 0")
+    from parrt.model import TyreModel
+    from parrt.rig import RigCondition, steady_state, time_step
+
     model = TyreModel(tyre, worn_depth=worn_depth)
     kappas = np.array(grid.slip_ratio)
     alphas = np.radians(grid.slip_angle_deg)
@@ -124,6 +128,10 @@ def relaxation_lengths(tyre: TyreParameters, grid: TableGrid, fz: float,
                        worn_depth: np.ndarray | None = None) -> tuple[float, float]:
     """Lateral and longitudinal relaxation lengths [m] at one load, from step responses to
     1 deg of slip angle and 1 % of slip ratio at the grid's speed."""
+    from parrt.kernels import TOTAL_FX
+    from parrt.model import TyreModel
+    from parrt.rig import RigCondition, step_response
+
     model = TyreModel(tyre, worn_depth=worn_depth)
     base = RigCondition(grid.speed, 0.0, 0.0, 0.0, fz)
     lateral, _, _ = step_response(model, base, RigCondition(grid.speed, math.radians(1.0), 0.0,
@@ -193,6 +201,9 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
     worn_depth
         Mean worn depth per lateral row [m] (:class:`parrt.model.TyreModel`); default new.
     """
+    from parrt.datasets import tyre_table_dataset
+    from parrt.processes import worker_pool
+
     grid = TableGrid() if grid is None else grid
     mirror = mirror_symmetric(worn_depth)
     jobs = characterisation_jobs(grid, mirror)
@@ -274,6 +285,8 @@ def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
     (xarray.Dataset, bool)
         The table, and whether it came from the cache.
     """
+    from parrt.datasets import read_verified, write_atomic
+
     grid = TableGrid() if grid is None else grid
     if worn_depth is not None:
         # to 0.1 um: the profile's own resolution is far coarser. The table is characterised

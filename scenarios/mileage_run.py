@@ -28,12 +28,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
 
 from parrt.inputs import InputError, as_float, check_keys, key_line, mapping_line
 from wearmaps.mileage import PROFILE_FEEDBACK, MileagePlan, long_mileage
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # annotations only: `parrt check` reads this module without xarray
+    import xarray as xr
+
     from scenarios.run_modes import LapRun, WheelPool
 
 MILEAGE_KEYS = ("distance", "interval", "feedback", "compare_without_feedback",

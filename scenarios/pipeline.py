@@ -23,12 +23,11 @@ import hashlib
 import os
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
 
-from parrt.files import atomic_output, compressed_encoding
+from parrt.files import atomic_output, netcdf_to
 from parrt.inputs import (
     InputError,
     as_float,
@@ -42,6 +41,9 @@ from parrt.parameters import INTEGER_PARAMETERS, load_tyre, read_parameter
 from scenarios.mileage_run import load_mileage
 from scenarios.run_modes import COUPLING, LapRun, Progress, WheelPool
 from wearmaps.datasets import WHEELS
+
+if TYPE_CHECKING:  # imported where used: `parrt check` reads this module without xarray
+    import xarray as xr
 
 SCENARIO_KEYS = ("name", "drive", "tyre", "wheels", "chunk", "coupling", "grid", "mileage",
                  "sweep")
@@ -206,6 +208,8 @@ def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
                               grid.n_theta * float(grid.area.sum()))
     band_rates = band_depth_rate(wear_mass.sum(axis=(1, 2)), distance, rho,
                                  tyre.values["unloaded_radius"], tyre.values["tread_width"])
+    import xarray as xr
+
     tyre_runs = xr.concat(lap.tyre_runs, dim="wheel")
     ratios = rates / rates.max()
     notes = {
@@ -254,8 +258,7 @@ def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
     # so an interrupted run leaves what was there before (or nothing), never half a result
     with atomic_output(out / "results.nc") as results_file, \
             atomic_output(out / "report.html") as report_file:
-        results.to_netcdf(results_file, engine="netcdf4",
-                          encoding=compressed_encoding(results))
+        netcdf_to(results, results_file)
         with tempfile.TemporaryDirectory() as folder:
             figure = combined_slip_diagram(pieces["table"], "Fy", Path(folder) / "circle.png")
             extra = {"Friction circle of the tyre (test rig)": base64.b64encode(

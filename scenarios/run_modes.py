@@ -11,14 +11,16 @@ from __future__ import annotations
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
 
 from parrt.parameters import load_tyre
 from parrt.processes import worker_pool
 from parrt.registry import Registry
+
+if TYPE_CHECKING:  # annotations only: `parrt check` reads this module without xarray
+    import xarray as xr
 
 Progress = Callable[[str, int, int], None]
 

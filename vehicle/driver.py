@@ -18,7 +18,6 @@ from pathlib import Path
 import numpy as np
 
 from parrt.parameters import Parameter
-from vehicle import kernels as vk
 from vehicle.schema import read_group
 
 _SRC = "driver model of seed 002, section 6.1 (steer on the path, throttle/brake on speed)"
@@ -91,6 +90,9 @@ class DriverParameters:
 
     def pack(self) -> np.ndarray:
         """The float64 array of :mod:`vehicle.kernels` (``DP_*`` indices)."""
+        # the kernel module is imported here: reading a scenario (`parrt check`) needs no numba
+        from vehicle import kernels as vk
+
         dp = np.zeros(vk.N_DP)
         dp[vk.DP_PREVIEW_TIME] = self["preview_time"]
         dp[vk.DP_PREVIEW_MIN] = self["preview_distance"]

@@ -21,7 +21,6 @@ import numpy as np
 
 from parrt.inputs import InputError, key_line, load_yaml, read_text
 from parrt.parameters import Parameter
-from vehicle import kernels as vk
 from vehicle.schema import read_groups
 
 _SRC = "vehicle model of seed 002, section 6.1 (14 DOF, quasi-static suspension)"
@@ -228,6 +227,9 @@ def load_vehicle(path: str | Path) -> VehicleParameters:
 
 def pack(vehicle: VehicleParameters) -> np.ndarray:
     """The float64 array of :mod:`vehicle.kernels` (``VP_*`` indices), derived values included."""
+    # the kernel module is imported here: reading a scenario (`parrt check`) needs no numba
+    from vehicle import kernels as vk
+
     v = vehicle
     vp = np.zeros(vk.N_VP)
     vp[vk.VP_M] = v["mass"]

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import xarray as xr
 
 from parrt import __version__
+
+if TYPE_CHECKING:  # imported where used: `parrt check` reads this module without xarray
+    import xarray as xr
 
 WHEELS = ("LF", "RF", "LR", "RR")
 # chassis channels of the vehicle run kept in results.nc (speed, accelerations, distance)
@@ -27,6 +29,8 @@ def results_dataset(wheels: list[str], theta: np.ndarray, y: np.ndarray, wear_ma
     ribs (what a tread-depth gauge reads); ``band_depth_rate`` is eq. 7 of seed 002, the worn
     volume spread over the whole tread band, land_ratio times the rubber's.
     """
+    import xarray as xr
+
     data = xr.Dataset(
         {
             "wear_mass": (("wheel", "theta", "y"), wear_mass,
@@ -161,6 +165,8 @@ def with_mileage(results: xr.Dataset, mileage: xr.Dataset, baseline: xr.Dataset 
 
 def wear_map_dataset(wear_map, attrs: dict[str, Any] | None = None) -> xr.Dataset:
     """A wear-rate map (:class:`wearmaps.route.WearRateMap`) as a Dataset (``wear_map.nc``)."""
+    import xarray as xr
+
     units = {"ax": "m s-2", "ay": "m s-2", "v": "m s-1"}
     names = {"ax": "longitudinal acceleration", "ay": "lateral acceleration (+ left)",
              "v": "speed"}
@@ -196,6 +202,8 @@ def route_dataset(wheels: tuple[str, ...], time: np.ndarray, rate: np.ndarray,
                   extrapolated_share: float,
                   attrs: dict[str, Any]) -> xr.Dataset:
     """Wear of a long route from a wear-rate map (``route_wear.nc``)."""
+    import xarray as xr
+
     per_length = mass / distance if distance > 0 else np.zeros_like(mass)
     return xr.Dataset(
         {

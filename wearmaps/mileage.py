@@ -13,13 +13,16 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import xarray as xr
 
 from parrt.inputs import InputError
 from parrt.registry import Registry
 from wearmaps import maps
+
+if TYPE_CHECKING:  # imported where used: `parrt check` reads this module without xarray
+    import xarray as xr
 
 
 class _Entry:
@@ -112,6 +115,8 @@ def long_mileage(simulate_lap: LapWear, plan: MileagePlan, feedback: str, rho: f
         (distance, wheel, y) [m] and ``mass`` (distance, wheel) [kg] after each interval;
         ``extrapolation_factor`` (distance) [-], the laps each simulated lap stood for.
     """
+    import xarray as xr
+
     entry = PROFILE_FEEDBACK.get(feedback, key="mileage.feedback")
     spans = plan.spans()
     lap = {wheel: np.asarray(mass, dtype=float) for wheel, mass in simulate_lap(None).items()}
