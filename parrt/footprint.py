@@ -14,7 +14,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import brentq
 
 from parrt.inputs import InputError
 from parrt.laws import Law
@@ -207,6 +206,8 @@ def _modulus(core: tuple[float, ...], inflation_exponent: float, y_centres: tupl
         _, _, load = belt_row_loads(rows, radius, modulus, beta)
         return float(np.sum(load * widths)) - reference_load
 
+    from scipy.optimize import brentq  # here: reading a tyre file (`parrt check`) needs no scipy
+
     log_modulus = brentq(excess, np.log(1e3), np.log(1e13), xtol=1e-12)
     return float(np.exp(log_modulus)) * (pressure / reference) ** inflation_exponent
 
@@ -280,6 +281,8 @@ class Foundation(Law):
             if high - low > 0.5 * radius:
                 raise InputError(f"the footprint cannot carry Fz = {fz:g} N",
                                  key="footprint", expected="a load the crown can carry")
+        from scipy.optimize import brentq
+
         approach = brentq(lambda a: Foundation._total(tyre, modulus, a, y_centres, y_widths,
                                                       tilt, worn_rows) - fz,
                           low, high, xtol=1e-13)
