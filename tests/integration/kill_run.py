@@ -55,7 +55,7 @@ def kill(process: subprocess.Popen, label: str, within: float = 5.0) -> bool:
         time.sleep(0.05)
         left = session_processes(process.pid)
     print(f"{label}: {len(before)} processes at the kill, "
-          f"{'none' if not left else left} left after {time.monotonic() - start_time:.2f} s")
+          f"{left or 'none'} left after {time.monotonic() - start_time:.2f} s")
     return not left
 
 
