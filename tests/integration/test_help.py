@@ -38,3 +38,34 @@ def test_command_list_breaks_lines_only_where_the_terminal_ends(capsys, monkeypa
         row = next(line for line in lines if re.match(rf"\W*{re.escape(name)}\s", line))
         summary = " ".join(info.callback.__doc__.split("\n\n")[0].split())
         assert summary in " ".join(row.split()), (name, row)
+
+
+# what `parrt check`, `parrt list` and `--help` must not import: each costs a large share of a
+# second to import on an idle machine and several under load. (numba still comes with the
+# brush kernels the friction registry validates against.)
+HEAVY = ("xarray", "matplotlib", "dask", "pandas", "netCDF4", "scipy.optimize",
+         "vehicle.kernels")
+
+IMPORTS = """
+import sys
+from scenarios.cli import main
+code = main({args!r})
+print(code, " ".join(m for m in {heavy!r} if m in sys.modules))
+"""
+
+
+@pytest.mark.parametrize("args", [["check", "scenarios/ideal_track.yaml"],
+                                  ["check", "scenarios/ideal_track_mileage.yaml"],
+                                  ["list"], ["--help"], ["run", "--help"]])
+def test_quick_commands_leave_the_heavy_modules_unimported(args):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    done = subprocess.run([sys.executable, "-c", IMPORTS.format(args=args, heavy=HEAVY)],
+                          cwd=root, capture_output=True, text=True, check=True,
+                          env={"PATH": "/usr/bin:/bin", "PYTHONPATH": str(root),
+                               "HOME": str(Path.home())})
+    code, *imported = done.stdout.split("\n")[-2].split(" ")
+    assert code == "0" and not [m for m in imported if m], (args, done.stdout[-300:])
