@@ -423,7 +423,7 @@ def main(argv: list[str] | None = None) -> int:
                               str(run_file.parent / "out")]))
             for _group, text, args in jobs:
                 outcome, message, seconds = command(args, options.limit)
-                counts[(args[0], False, outcome)] += 1
+                counts[(f"cli {args[0]}", False, outcome)] += 1
                 if outcome != "refused":
                     problems.append(f"{outcome} [{' '.join(args[:1])}] {text}: {message}")
                 elif seconds > 5.0:
