@@ -27,7 +27,21 @@ def remove_stale_temporaries(folder: Path, stem: str, suffix: str) -> list[Path]
     """Remove the temporary files an interrupted writer of ``stem`` left in ``folder``.
 
     A temporary is ``.{stem}.{pid}-XXXX{suffix}``; it is stale when process ``pid`` is gone
-    (a ``kill -9`` or a power cut during the write phase). Returns what was removed.
+    (a ``kill -9`` or a power cut during the write phase).
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The folder of the output.
+    stem : str
+        The output's name without its suffix.
+    suffix : str
+        The output's suffix, with its dot (``".nc"``).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The temporaries removed.
     """
     removed = []
     for candidate in folder.glob(f".{stem}.*-*{suffix}"):
@@ -47,6 +61,16 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
 
     The temporary file gets the permissions of a normally created one (umask honoured); on an
     error it is removed and ``path`` is left as it was.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The output file; its folder is created if missing.
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary file to write.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -80,6 +104,18 @@ def compressed_encoding(data: xr.Dataset, level: int = 4) -> dict[str, dict]:
     read back as the same strings (as an object array); short ones are left as they are, since
     netCDF4 cannot deflate variable-length strings. Every variable is one chunk: the series
     are read whole, and one chunk deflates better than several (measured on results.nc).
+
+    Parameters
+    ----------
+    data : xarray.Dataset
+        The dataset to be written.
+    level : int
+        zlib's compression level, 1 (fastest) to 9 (smallest).
+
+    Returns
+    -------
+    dict
+        The ``encoding`` argument of :meth:`xarray.Dataset.to_netcdf`, by variable name.
     """
     encoding = {}
     for name, variable in data.variables.items():
@@ -101,7 +137,20 @@ def _all_text(variable: xr.Variable) -> bool:
 
 def netcdf_to(data: xr.Dataset, path: str | Path) -> Path:
     """Write ``data`` to ``path`` with :func:`compressed_encoding`, whatever layout its
-    variables were read with (not atomic: :func:`write_netcdf` is)."""
+    variables were read with (not atomic: :func:`write_netcdf` is).
+
+    Parameters
+    ----------
+    data : xarray.Dataset
+        The dataset; it is copied, not changed.
+    path : str or pathlib.Path
+        The netCDF file to write (replaced if it exists).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     data = data.copy()
     for variable in data.variables.values():
         # layout read from an earlier file (contiguous storage, its chunks, its compression)
@@ -116,7 +165,20 @@ def netcdf_to(data: xr.Dataset, path: str | Path) -> Path:
 
 
 def write_netcdf(data: xr.Dataset, path: str | Path) -> Path:
-    """Write ``data`` to ``path`` compressed and atomically (temporary name, then rename)."""
+    """Write ``data`` to ``path`` compressed and atomically (temporary name, then rename).
+
+    Parameters
+    ----------
+    data : xarray.Dataset
+        The dataset; it is copied, not changed.
+    path : str or pathlib.Path
+        The netCDF file; it appears whole or not at all.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     path = Path(path)
     with atomic_output(path) as temporary:
         netcdf_to(data, temporary)
@@ -126,6 +188,18 @@ def write_netcdf(data: xr.Dataset, path: str | Path) -> Path:
 def check_output_directory(path: str | Path, *, option: str = "--output") -> Path:
     """Make sure ``path`` is a directory this process can write, or can create, before any
     work; nothing is created (a run that fails on its input leaves no folder behind).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The output directory.
+    option : str
+        The command-line option that named it, for the message.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
 
     Raises
     ------

@@ -41,7 +41,7 @@ OTHER_SLOTS = {
     "channel": "names of recorded quantities",
 }
 # public functions of parrt and toolbox whose parameters are not all documented yet, by module
-# file name (the modules the tyre stepper and the toolbox package restructured)
+# file name (modules restructured around the tyre step; toolbox has none left)
 UNDOCUMENTED = {
     "rig": {"RigCondition.spin", "RigRun.column", "patch_pitch_steps", "relaxation_length",
             "steady_state", "step_response", "time_step"},
@@ -52,8 +52,6 @@ UNDOCUMENTED = {
               "TyreState.new", "TyreState.worn_depth", "check_worn_depth"},
     "testrig": {"cached_table", "cached_table_path", "characterisation_jobs",
                 "characterise_camber", "mirror_symmetric", "relaxation_lengths"},
-    "files": {"atomic_output", "check_output_directory", "compressed_encoding",
-              "remove_stale_temporaries", "write_netcdf"},
     "parameters": {"TyreParameters.from_dict", "TyreParameters.replace",
                    "TyreParameters.with_law", "law_registry", "read_parameter"},
 }
