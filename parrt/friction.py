@@ -3,7 +3,8 @@
 Each entry gives the sliding friction coefficient ``mu_d(p, v)`` as a function of the local
 contact pressure ``p`` [Pa] and sliding speed ``v`` [m/s]; its static limit ``mu_s(p)`` is the
 value at ``v -> 0+``, except for ``coulomb`` which declares both. The formulas themselves are
-evaluated inside the numba kernels (:mod:`parrt.kernels.friction`, which declares the codes).
+evaluated inside the numba kernels (:mod:`parrt.kernels.friction`); the codes are declared in
+:mod:`parrt.law_codes`, so that the registry loads without numba.
 """
 
 from __future__ import annotations
@@ -13,14 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from parrt.kernels.friction import (
-    COULOMB,
-    HUEMER,
-    NO_FRICTION,
-    SAVKOOR,
-    friction_coefficient,
-    static_friction,
-)
+from parrt.law_codes import COULOMB, HUEMER, NO_FRICTION, SAVKOOR
 from parrt.laws import Law
 from parrt.sources import PAPER_002
 from toolbox.parameter import Parameter
@@ -121,6 +115,10 @@ def friction_curve(choice: LawChoice, pressure: float, sliding_speed: np.ndarray
     numpy.ndarray
         ``mu_d`` at each speed [-]; at zero speed the static coefficient.
     """
+    # the kernels, and numba with them, are imported where a coefficient is evaluated: reading
+    # and checking a tyre (`parrt check`, `parrt list`) needs only the registry
+    from parrt.kernels.friction import friction_coefficient, static_friction
+
     law = FRICTION_LAWS.get(choice.name)
     params = law.pack(choice.values)
     speeds = np.asarray(sliding_speed, dtype=float)

@@ -1,14 +1,14 @@
 """Wear laws of the tread: the ``wear`` slot.
 
 Each entry turns a brush's frictional power, normal force and sliding speed into lost mass
-(:func:`parrt.kernels.wear.wear_mass_increment`, where the codes are declared). The worn depth
-of the rubber follows from mass as
+(:func:`parrt.kernels.wear.wear_mass_increment`; the codes are declared in
+:mod:`parrt.law_codes`). The worn depth of the rubber follows from mass as
 ``h = m / (rho A_cell)`` with the brush's rubber area (:func:`wearmaps.maps.rubber_depth`).
 """
 
 from __future__ import annotations
 
-from parrt.kernels.wear import (
+from parrt.law_codes import (
     ARCHARD,
     ENERGY_RATE,
     ENERGY_RATE_EVOLUTION,

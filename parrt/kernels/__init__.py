@@ -7,9 +7,9 @@ difference of nearly equal numbers.
 
 * :mod:`~parrt.kernels.layout`: slots of the brush state, the per-step totals, the structural
   state and the work arrays (plain Python);
-* :mod:`~parrt.kernels.friction`: friction law codes and formulas, pressure factor, speed table;
+* :mod:`~parrt.kernels.friction`: friction law formulas, pressure factor, speed table;
 * :mod:`~parrt.kernels.solve`: the sliding-speed solve;
-* :mod:`~parrt.kernels.wear`: wear law codes and formulas;
+* :mod:`~parrt.kernels.wear`: wear law formulas;
 * :mod:`~parrt.kernels.neighbours`: the neighbour coupling's predictor;
 * :mod:`~parrt.kernels.patch`: one brush at the patch (footprint values where it is, its
   release, its end velocity);
@@ -17,8 +17,10 @@ difference of nearly equal numbers.
 * :mod:`~parrt.kernels.structure`: the ring and plate's Newmark step;
 * :mod:`~parrt.kernels.loop`: the time loop on imposed hub motion.
 
-Every name is re-exported here, so ``from parrt import kernels; kernels.advance_tyre(...)``
-works as it did when the kernels were one module.
+The law codes they dispatch on are declared in :mod:`parrt.law_codes` (plain Python, so that
+the law registries load without numba). Every name is re-exported here, the codes too, so
+``from parrt import kernels; kernels.advance_tyre(...)`` works as it did when the kernels were
+one module.
 
 Conventions: ISO 8855 axes at the contact centre (x forward, y left, z up); forces are those of
 the road on the tyre; SI units throughout.
@@ -29,7 +31,6 @@ from __future__ import annotations
 from parrt.kernels.brush import EDGE_SUBSTEPS, brush_layer_step, layer_step, layer_work
 from parrt.kernels.friction import (
     COULOMB,
-    FRICTION_CODES,
     HUEMER,
     LN10,
     NO_FRICTION,
@@ -127,24 +128,26 @@ from parrt.kernels.wear import (
     NO_WEAR,
     POWER_LAW,
     POWER_LAW_SLIDING_DISTANCE,
-    WEAR_CODES,
     wear_mass_increment,
 )
+from parrt.law_codes import FRICTION_CODES, WEAR_CODES
 
 
 def flush_stale_caches(sources=None, caches=None) -> bool:
     """Flush the numba cache of every kernel of the package when any of its modules changed.
 
     numba keys a cached kernel on its own source file only: a kernel of ``brush.py`` that
-    inlined ``wear.py``'s would outlive an edit of ``wear.py`` and run the old law. A digest of
-    all the package's sources, kept beside the cache, tells whether any changed; if so every
-    kernel's cache index is emptied, and each recompiles on its first call. Called on import.
+    inlined ``wear.py``'s would outlive an edit of ``wear.py`` and run the old law, and a kernel
+    compiled with the law codes of :mod:`parrt.law_codes` would outlive an edit of those. A
+    digest of all the package's sources and of the codes, kept beside the cache, tells whether
+    any changed; if so every kernel's cache index is emptied, and each recompiles on its first
+    call. Called on import.
     (A cache directory that cannot be written leaves numba's own behaviour.)
 
     Parameters
     ----------
     sources : list of pathlib.Path, optional
-        The source files; default the package's modules.
+        The source files; default the package's modules and :mod:`parrt.law_codes`.
     caches : list, optional
         The caches (``cache_path`` and ``flush()``); default those of the package's kernels.
 
@@ -158,7 +161,8 @@ def flush_stale_caches(sources=None, caches=None) -> bool:
     from pathlib import Path
 
     if sources is None:
-        sources = sorted(Path(__file__).parent.glob("*.py"))
+        here = Path(__file__).parent
+        sources = [*sorted(here.glob("*.py")), here.parent / "law_codes.py"]
     if caches is None:
         caches = [value._cache for name, module in sys.modules.items()
                   if name.startswith(__name__ + ".") for value in vars(module).values()

@@ -1,10 +1,10 @@
 """numba kernels of the friction laws: the ``friction`` slot's formulas, their pressure factor,
 static limit and speed table.
 
-The law codes are declared here, once; :mod:`parrt.friction` gives each its registry entry and
-``tests/reference/friction_numpy.py`` is the pure-numpy twin. Every dispatch names its codes and
-ends in an explicit branch for an unknown code, which gives NaN (the tyre then fails its finite
-check loudly instead of running frictionless).
+The law codes are declared once, in :mod:`parrt.law_codes`; :mod:`parrt.friction` gives each
+its registry entry and ``tests/reference/friction_numpy.py`` is the pure-numpy twin. Every
+dispatch names its codes and ends in an explicit branch for an unknown code, which gives NaN
+(the tyre then fails its finite check loudly instead of running frictionless).
 """
 
 from __future__ import annotations
@@ -12,10 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-# friction law codes: the integer each entry of parrt.friction.FRICTION_LAWS passes the kernels
-NO_FRICTION, SAVKOOR, HUEMER, COULOMB = 0, 1, 2, 3
-#: Every friction law code the kernels handle (and the twin, and the registry, declare).
-FRICTION_CODES = (NO_FRICTION, SAVKOOR, HUEMER, COULOMB)
+from parrt.law_codes import COULOMB, HUEMER, NO_FRICTION, SAVKOOR
 
 LN10 = np.log(10.0)
 PRESSURE_FLOOR = 1.0  # Pa: keeps Savkoor's (p/p0)**-k finite at the very edge of the patch
@@ -37,7 +34,7 @@ def pressure_factor(code, params, pressure):
     Parameters
     ----------
     code : int
-        Friction law (:data:`FRICTION_CODES`); an unknown code gives NaN.
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`); an unknown code gives NaN.
     params : float64[:]
         Law parameters as packed by :meth:`parrt.laws.Law.pack` [SI; Huemer in paper units].
     pressure : float
@@ -64,7 +61,7 @@ def speed_coefficient(code, params, factor, speed):
     Parameters
     ----------
     code : int
-        Friction law (:data:`FRICTION_CODES`); an unknown code gives NaN.
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`); an unknown code gives NaN.
     params : float64[:]
         Law parameters as packed by :meth:`parrt.laws.Law.pack` [SI; Huemer in paper units].
     factor : float
@@ -110,7 +107,7 @@ def speed_independent(code):
     Parameters
     ----------
     code : int
-        Friction law (:data:`FRICTION_CODES`).
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`).
 
     Returns
     -------
@@ -128,7 +125,7 @@ def friction_coefficient(code, params, pressure, speed):
     Parameters
     ----------
     code : int
-        Friction law (:data:`FRICTION_CODES`).
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`).
     params : float64[:]
         Packed law parameters.
     pressure : float
@@ -151,7 +148,7 @@ def static_coefficient(code, params, factor):
     Parameters
     ----------
     code : int
-        Friction law (:data:`FRICTION_CODES`); an unknown code gives NaN.
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`); an unknown code gives NaN.
     params : float64[:]
         Packed law parameters.
     factor : float
@@ -178,7 +175,7 @@ def static_friction(code, params, pressure):
     Parameters
     ----------
     code : int
-        Friction law (:data:`FRICTION_CODES`).
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`).
     params : float64[:]
         Packed law parameters.
     pressure : float
@@ -204,7 +201,7 @@ def friction_table(code, params):
     Parameters
     ----------
     code : int
-        Friction law (:data:`FRICTION_CODES`).
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`).
     params : float64[:]
         Packed law parameters.
 
@@ -280,7 +277,7 @@ def log_speed_shape(code, params):
     Parameters
     ----------
     code : int
-        Friction law (:data:`FRICTION_CODES`).
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`).
     params : float64[:]
         Packed law parameters.
 
@@ -305,7 +302,7 @@ def pressure_factor_grid(code, params, pressure_grid, land_ratio):
     Parameters
     ----------
     code : int
-        Friction law (:data:`FRICTION_CODES`).
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`).
     params : float64[:]
         Packed law parameters.
     pressure_grid : float64[n_x, n_y]

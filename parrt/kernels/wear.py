@@ -1,7 +1,8 @@
 """numba kernel of the wear laws: the ``wear`` slot's formulas.
 
-The law codes are declared here, once; :mod:`parrt.wear` gives each its registry entry and
-``tests/reference/wear_numpy.py`` is the pure-numpy twin. An unknown code gives NaN.
+The law codes are declared once, in :mod:`parrt.law_codes`; :mod:`parrt.wear` gives each its
+registry entry and ``tests/reference/wear_numpy.py`` is the pure-numpy twin. An unknown code
+gives NaN.
 """
 
 from __future__ import annotations
@@ -9,12 +10,14 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-# wear law codes: the integer each entry of parrt.wear.WEAR_LAWS passes the kernels
-NO_WEAR, POWER_LAW, POWER_LAW_SLIDING_DISTANCE, ENERGY_RATE, ENERGY_RATE_EVOLUTION, ARCHARD = (
-    0, 1, 2, 3, 4, 5)
-#: Every wear law code the kernel handles (and the twin, and the registry, declare).
-WEAR_CODES = (NO_WEAR, POWER_LAW, POWER_LAW_SLIDING_DISTANCE, ENERGY_RATE, ENERGY_RATE_EVOLUTION,
-              ARCHARD)
+from parrt.law_codes import (
+    ARCHARD,
+    ENERGY_RATE,
+    ENERGY_RATE_EVOLUTION,
+    NO_WEAR,
+    POWER_LAW,
+    POWER_LAW_SLIDING_DISTANCE,
+)
 
 
 @njit(cache=True, error_model="numpy")
@@ -63,9 +66,9 @@ def wear_mass_increment(code, params, friction_power, normal_force, area, width,
     Parameters
     ----------
     code : int
-        Wear law (:data:`WEAR_CODES`): none, power_law (covered area = patch travel),
-        power_law_sliding_distance (eq. 6 of 002 with the sliding speed's magnitude for v_x),
-        energy_rate, energy_rate_evolution, archard. An unknown code gives NaN.
+        Wear law (:data:`parrt.law_codes.WEAR_CODES`): none, power_law (covered area = patch
+        travel), power_law_sliding_distance (eq. 6 of 002 with the sliding speed's magnitude for
+        v_x), energy_rate, energy_rate_evolution, archard. An unknown code gives NaN.
     params : float64[:]
         Law parameters as packed by :meth:`parrt.laws.Law.pack` [SI].
     friction_power : float

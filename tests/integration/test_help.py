@@ -41,10 +41,10 @@ def test_command_list_breaks_lines_only_where_the_terminal_ends(capsys, monkeypa
 
 
 # what `parrt check`, `parrt list` and `--help` must not import: each costs a large share of a
-# second to import on an idle machine and several under load. (numba still comes with the
-# brush kernels the friction registry validates against.)
-HEAVY = ("xarray", "matplotlib", "dask", "pandas", "netCDF4", "scipy.optimize",
-         "vehicle.kernels")
+# second to import on an idle machine and several under load. (The law registries take their
+# codes from parrt.law_codes, so the tyre's kernels, and numba, stay out too.)
+HEAVY = ("xarray", "matplotlib", "dask", "pandas", "netCDF4", "scipy.optimize", "numba",
+         "parrt.kernels", "vehicle.kernels")
 
 IMPORTS = """
 import sys

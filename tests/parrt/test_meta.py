@@ -25,8 +25,7 @@ import pytest
 
 from parrt import kernels
 from parrt.friction import FRICTION_LAWS
-from parrt.kernels.friction import FRICTION_CODES
-from parrt.kernels.wear import WEAR_CODES
+from parrt.law_codes import FRICTION_CODES, WEAR_CODES
 from parrt.wear import WEAR_LAWS
 from tests.reference import friction_numpy, solve_numpy, wear_numpy
 

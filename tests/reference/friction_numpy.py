@@ -10,7 +10,7 @@ Written from the documented laws, not from the kernel code:
 * none: 0.
 
 Every function takes arrays (any broadcastable shapes) and returns arrays; the law codes are
-those :mod:`parrt.kernels.friction` declares, and an unknown code raises. :data:`EXAMPLES` holds
+those :mod:`parrt.law_codes` declares, and an unknown code raises. :data:`EXAMPLES` holds
 a documented parameter set of every law, by code, for the tests that go through all of them.
 """
 
@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from parrt.kernels.friction import COULOMB, HUEMER, NO_FRICTION, SAVKOOR
+from parrt.law_codes import COULOMB, HUEMER, NO_FRICTION, SAVKOOR
 
 EXAMPLES = {
     NO_FRICTION: {},

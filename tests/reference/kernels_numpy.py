@@ -16,8 +16,7 @@ the kernels in ``tests/parrt/test_kernel_twins.py``. One twin module per kernel 
 * the time loop (:mod:`parrt.kernels.loop`): :mod:`tests.reference.loop_numpy`.
 
 The array slots and law codes are not twinned: kernels and twins import them from
-:mod:`parrt.kernels.layout`, :mod:`parrt.kernels.friction` and :mod:`parrt.kernels.wear`,
-where they are declared once.
+:mod:`parrt.kernels.layout` and :mod:`parrt.law_codes`, where they are declared once.
 """
 
 from __future__ import annotations

@@ -15,7 +15,7 @@ With ``w = P_f / A`` the frictional power density of a brush of rubber area ``A`
 * 5 ``archard``: ``rho k F_n s dt`` (depth rate ``k p s`` over the rubber area);
 * 0 ``none``, and every law where the brush does no frictional work: 0.
 
-The codes are those :mod:`parrt.kernels.wear` declares; an unknown code raises.
+The codes are those :mod:`parrt.law_codes` declares; an unknown code raises.
 :data:`EXAMPLES` holds a documented parameter set of every law, by code, for the tests that go
 through all of them.
 """
@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from parrt.kernels.wear import (
+from parrt.law_codes import (
     ARCHARD,
     ENERGY_RATE,
     ENERGY_RATE_EVOLUTION,
