@@ -183,19 +183,19 @@ def patch_pitch_steps(model: TyreModel, condition: RigCondition, dt: float) -> f
 
 def _advance(model: TyreModel, condition: RigCondition, state: TyreState, n_steps: int,
              dt: float, rigid: bool, ring_tilt: float,
-             kernel=kernels.advance_tyre) -> tuple[np.ndarray, np.ndarray]:
+             kernel=kernels.advance_tyre, threads: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """:func:`parrt.stepper.advance` under the rig's imposed condition, the ring tilted by
     ``ring_tilt`` [rad]."""
     spin = condition.spin(model.rolling_radius(condition.fz))
     hub_vx, hub_vy = condition.hub_velocity
     return stepper.advance(model, state, n_steps, dt, hub_vx, hub_vy, spin,
                            condition.camber + ring_tilt, condition.fz, rigid=rigid,
-                           kernel=kernel)
+                           kernel=kernel, threads=threads)
 
 
 def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
              dt: float | None = None, state: TyreState | None = None, rigid: bool = False,
-             chunk: float = 2e-3, kernel=kernels.advance_tyre) -> RigRun:
+             chunk: float = 2e-3, kernel=kernels.advance_tyre, threads: int = 1) -> RigRun:
     """Integrate the whole tyre in time under constant imposed conditions.
 
     Parameters
@@ -218,6 +218,8 @@ def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
     kernel
         The time-stepping implementation (:func:`parrt.kernels.advance_tyre`; its numpy twin
         for comparisons).
+    threads
+        Threads of the brush layer (:func:`parrt.stepper.advance`); the same result.
     """
     dt = time_step(model, condition) if dt is None else dt
     if state is None:
@@ -231,7 +233,7 @@ def simulate(model: TyreModel, condition: RigCondition, duration: float, *,
     while done < n_total:
         n = min(per_chunk, n_total - done)
         ring_tilt = 0.0 if rigid else float(state.displacement[RING_CAMBER])
-        t, s = _advance(model, condition, state, n, dt, rigid, ring_tilt, kernel)
+        t, s = _advance(model, condition, state, n, dt, rigid, ring_tilt, kernel, threads)
         totals.append(t)
         states.append(s)
         done += n

@@ -118,8 +118,8 @@ def _interpolate(history: HubHistory, t: float) -> dict[str, float]:
 def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e-3,
                      track_fx: bool = True, track_fy: bool = True,
                      state: TyreState | None = None,
-                     progress: Callable[[float], None] | None = None) -> tuple[xr.Dataset,
-                                                                              TyreState]:
+                     progress: Callable[[float], None] | None = None,
+                     threads: int = 1) -> tuple[xr.Dataset, TyreState]:
     """Drive the tyre through a hub history.
 
     Parameters
@@ -142,6 +142,9 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
         Initial state (continued in place, wear included); default a new tyre.
     progress
         Called with the fraction done.
+    threads
+        Threads of the brush layer (:func:`parrt.stepper.advance`); the same result to the
+        bit, default 1.
 
     Returns
     -------
@@ -182,7 +185,7 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
             totals, structure = advance(
                 model, state, steps, dt, hub_vx, hub_vy, spin,
                 condition.camber + float(state.displacement[RING_CAMBER]), fz,
-                footprint_fz=footprint_load(fz))
+                footprint_fz=footprint_load(fz), threads=threads)
         except FloatingPointError as blow_up:
             raise FloatingPointError(
                 f"tyre {history.label} blew up at t = {t0:.4f} s: {blow_up}") from blow_up

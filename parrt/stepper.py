@@ -225,7 +225,7 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
             spin: float, tilt: float, fz: float, *, footprint_fz: float | None = None,
             structure_at: tuple[float, float] | None = None, rigid: bool = False,
             kernel=kernels.advance_tyre, out: tuple[np.ndarray, np.ndarray] | None = None,
-            times: StepTimes | None = None) -> tuple[np.ndarray, np.ndarray]:
+            times: StepTimes | None = None, threads: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Advance the tyre ``n_steps`` steps of ``dt`` [s] on held hub inputs.
 
     Parameters
@@ -258,6 +258,11 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
         new ones.
     times
         Where to add the wall time of the footprint, the matrices and the brush kernel.
+    threads
+        Threads the brush layer's rows are shared among (numba's pool set to as many,
+        ``numba.set_num_threads``; at most ``NUMBA_NUM_THREADS``): the same result to the bit
+        (:func:`parrt.kernels.layer_step_threads`). 1, the default, runs the one-thread
+        kernel; more needs the numba kernel.
 
     Returns
     -------
@@ -284,6 +289,12 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
     radius = model.rolling_radius(fz)
     grid = model.grid
     values = model.tyre.values
+    threaded = ()
+    if threads > 1:
+        import numba
+
+        numba.set_num_threads(threads)
+        threaded = (threads,)
     started = _time.perf_counter()
     kernel(
         n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
@@ -296,7 +307,7 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
         model.friction_table, model.wear_code, model.wear_params, model.rho,
         values["land_ratio"], -footprint.x0, radius, vx, vy, spin,
         model.camber_yaw_rate(spin, tilt), rigid, state.displacement, state.velocity,
-        state.acceleration, *matrices, totals, structure)
+        state.acceleration, *matrices, totals, structure, *threaded)
     if times is not None:
         times.footprints += between - clock
         times.structure += started - between

@@ -28,7 +28,14 @@ the road on the tyre; SI units throughout.
 
 from __future__ import annotations
 
-from parrt.kernels.brush import EDGE_SUBSTEPS, brush_layer_step, layer_step, layer_work
+from parrt.kernels.brush import (
+    EDGE_SUBSTEPS,
+    brush_layer_step,
+    layer_pool,
+    layer_step,
+    layer_step_threads,
+    layer_work,
+)
 from parrt.kernels.friction import (
     COULOMB,
     HUEMER,
@@ -202,7 +209,7 @@ __all__ = [
     "WEAR_CODES", "W_BELL", "W_BRACKETED", "W_HI", "W_ITERATE", "W_LO", "W_MU", "W_SPEED",
     "W_TOP", "W_Z", "advance_tyre", "band_step", "brush_layer_step", "creep_limited",
     "end_velocity", "flush_stale_caches", "friction_coefficient", "friction_table",
-    "layer_step", "layer_work",
+    "layer_pool", "layer_step", "layer_step_threads", "layer_work",
     "log_speed_shape", "mid_step_neighbours", "neighbour_prediction", "newmark_step",
     "nominal_pressure", "pressure_factor", "pressure_factor_grid", "release_brush",
     "row_values", "sliding_speed", "solve_sliding_batch", "solve_sliding_speed",

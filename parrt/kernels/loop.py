@@ -10,6 +10,7 @@ import numpy as np
 from numba import njit
 
 from parrt.kernels.brush import (
+    layer_pool,
     layer_step,
     layer_work,
 )
@@ -41,7 +42,7 @@ from parrt.kernels.structure import (
 
 @njit(cache=True, error_model="numpy")
 def band_step(state, window, footprint, edge_band, band_substeps, band_width, brushes, motion,
-              dt, laws, scratch, totals, work):
+              dt, laws, scratch, totals, work, pool=None, threads=None):
     """One step of the brush layer with its trailing band sub-stepped (``band_substeps`` of
     :func:`advance_tyre`); ``totals`` as of :func:`~parrt.kernels.brush.layer_step` for the
     whole step.
@@ -76,6 +77,10 @@ def band_step(state, window, footprint, edge_band, band_substeps, band_width, br
         Out: the step's totals.
     work : tuple
         :func:`~parrt.kernels.brush.layer_work` of the window.
+    pool : tuple, optional
+        :func:`~parrt.kernels.brush.layer_pool` of the window, for ``threads``.
+    threads : int, optional
+        Threads of the brush layer (:func:`~parrt.kernels.brush.layer_step`).
     """
     kinematics, flags = state[0], state[1]
     theta_index, x_position, y_position = window
@@ -101,7 +106,7 @@ def band_step(state, window, footprint, edge_band, band_substeps, band_width, br
         # the sub-steps resolve the band's ramp themselves: no edge sub-steps within them
         # but for the brushes that cross the edge
         layer_step(state, sub_window, footprint, 0.0, brushes, motion, h, laws, old, totals,
-                   work, 2, band)
+                   work, 2, band, pool, threads)
         for t in range(N_TOTALS):
             # rates over the sub-step count for its share of the step; energies as they are
             if t in (TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS):
@@ -109,7 +114,7 @@ def band_step(state, window, footprint, edge_band, band_substeps, band_width, br
             else:
                 band_totals[t] += totals[t] / band_substeps
     layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, old_rest, totals,
-               work, 1, band)
+               work, 1, band, pool, threads)
     for t in range(N_TOTALS):
         totals[t] += band_totals[t]
 
@@ -122,7 +127,8 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
                  coupling, friction_code, friction_params, friction_table, wear_code,
                  wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx,
                  hub_vy, hub_spin, camber_yaw_rate, rigid, displacement, velocity, acceleration,
-                 mass_matrix, damping_matrix, effective_inverse, totals_record, state_record):
+                 mass_matrix, damping_matrix, effective_inverse, totals_record, state_record,
+                 threads=None):
     """Advance the tyre on imposed hub motion by ``n_steps`` steps of ``dt``.
 
     The brush layer is stepped first with the plate velocity of the previous step, then the
@@ -210,6 +216,11 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         (:func:`~parrt.kernels.brush.brush_layer_step`'s ``totals``).
     state_record : float64[n_steps, N_STRUCTURE]
         Out: the structural displacements after each step.
+    threads : int, optional
+        Share the brush layer's rows among this many groups, one per thread of numba's pool
+        (the caller sets its size, ``numba.set_num_threads``): the same result to the bit
+        (:func:`~parrt.kernels.brush.layer_step_threads`). Default ``None``: the one-thread
+        kernel, compiled without the parallel one.
     """
     n_theta = kinematics.shape[0]
     n_y = kinematics.shape[1]
@@ -237,6 +248,7 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
             land_ratio)
     scratch = (old, old_rest, x_sub, x_mid, band_totals)
     work = layer_work(n_w, n_y)
+    pool = layer_pool(n_w, n_y, 1 if threads is None else threads)
     for step in range(n_steps):
         ring_spin = hub_spin + (0.0 if rigid else velocity[RING_TORSION])
         rotation[0] += ring_spin * dt
@@ -269,14 +281,14 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         motion = (slip_x, slip_y, yaw_rate, rolling_speed, travel)
         if banded:
             band_step(state, window, footprint, edge_band, band_substeps, band_width, brushes,
-                      motion, dt, laws, scratch, totals, work)
+                      motion, dt, laws, scratch, totals, work, pool, threads)
         else:
             if coupled:
                 mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position,
                                     slip_x, slip_y, yaw_rate, rolling_speed, dt, trail_edge,
                                     x_mid)
             layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, old,
-                       totals, work, 0, (x_position, 0.0, 0.0))
+                       totals, work, 0, (x_position, 0.0, 0.0), pool, threads)
         for t in range(N_TOTALS):
             totals_record[step, t] = totals[t]
         if not rigid:
