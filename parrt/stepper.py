@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import time as _time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -259,10 +260,9 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
     times
         Where to add the wall time of the footprint, the matrices and the brush kernel.
     threads
-        Threads the brush layer's rows are shared among (numba's pool set to as many,
-        ``numba.set_num_threads``; at most ``NUMBA_NUM_THREADS``): the same result to the bit
-        (:func:`parrt.kernels.layer_step_threads`). 1, the default, runs the one-thread
-        kernel; more needs the numba kernel.
+        Threads the brush layer's rows are shared among (:func:`run_threads`): the same
+        result to the bit. 1, the default, runs :func:`parrt.kernels.advance_tyre` as it
+        is; more needs that kernel.
 
     Returns
     -------
@@ -289,14 +289,8 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
     radius = model.rolling_radius(fz)
     grid = model.grid
     values = model.tyre.values
-    threaded = ()
-    if threads > 1:
-        import numba
-
-        numba.set_num_threads(threads)
-        threaded = (threads,)
     started = _time.perf_counter()
-    kernel(
+    arguments = (
         n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
         state.wear_mass, grid.y_centres, footprint.pressure, factor, footprint.x0,
         footprint.dx, fz / footprint_fz, footprint.lead, footprint.trail, footprint.length,
@@ -307,13 +301,54 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
         model.friction_table, model.wear_code, model.wear_params, model.rho,
         values["land_ratio"], -footprint.x0, radius, vx, vy, spin,
         model.camber_yaw_rate(spin, tilt), rigid, state.displacement, state.velocity,
-        state.acceleration, *matrices, totals, structure, *threaded)
+        state.acceleration, *matrices, totals, structure)
+    if threads > 1:
+        if kernel is not kernels.advance_tyre:
+            raise ValueError("threads > 1 runs the numba kernel only")
+        run_threads(arguments, threads)
+    else:
+        kernel(*arguments)
     if times is not None:
         times.footprints += between - clock
         times.structure += started - between
         times.brush += _time.perf_counter() - started
     _check_finite(totals, structure, vx, vy, spin, tilt, fz)
     return totals, structure
+
+
+_EXECUTORS: dict[int, ThreadPoolExecutor] = {}
+
+
+def run_threads(arguments: tuple, threads: int) -> None:
+    """Run :func:`parrt.kernels.advance_tyre` on ``arguments`` with its brush layer's rows
+    shared among ``threads`` threads (:func:`parrt.kernels.advance_tyre_rank`).
+
+    The calling thread is thread 0; the others come from a pool kept per thread count. The
+    kernel holds no GIL, and its threads meet twice a step at a spinning barrier: a thread
+    count above the free cores still gives the one-thread result, only slower.
+
+    Parameters
+    ----------
+    arguments
+        The positional arguments of :func:`parrt.kernels.advance_tyre`, all of them.
+    threads
+        Threads, >= 1.
+    """
+    if threads < 1:
+        raise ValueError(f"threads must be at least 1, not {threads}")
+    kinematics = arguments[3]
+    window_half_length, radius = arguments[32], arguments[33]
+    shared = kernels.threads_work(kinematics.shape[0], kinematics.shape[1],
+                                  window_half_length, radius, threads)
+    executor = _EXECUTORS.get(threads)
+    if executor is None and threads > 1:
+        executor = _EXECUTORS[threads] = ThreadPoolExecutor(
+            max_workers=threads - 1, thread_name_prefix="parrt-brush")
+    others = [executor.submit(kernels.advance_tyre_rank, rank, threads, shared, *arguments)
+              for rank in range(1, threads)]
+    kernels.advance_tyre_rank(0, threads, shared, *arguments)
+    for other in others:
+        other.result()
 
 
 def _check_finite(totals: np.ndarray, structure: np.ndarray, vx: float, vy: float, spin: float,

@@ -15,7 +15,9 @@ difference of nearly equal numbers.
   release, its end velocity);
 * :mod:`~parrt.kernels.brush`: one step of the brush layer;
 * :mod:`~parrt.kernels.structure`: the ring and plate's Newmark step;
-* :mod:`~parrt.kernels.loop`: the time loop on imposed hub motion.
+* :mod:`~parrt.kernels.loop`: the time loop on imposed hub motion, on one thread or shared
+  among several;
+* :mod:`~parrt.kernels.sync`: atomic counters and the barrier the threads of a loop meet at.
 
 The law codes they dispatch on are declared in :mod:`parrt.law_codes` (plain Python, so that
 the law registries load without numba). Every name is re-exported here, the codes too, so
@@ -32,8 +34,9 @@ from parrt.kernels.brush import (
     EDGE_SUBSTEPS,
     brush_layer_step,
     layer_pool,
+    layer_rows,
     layer_step,
-    layer_step_threads,
+    layer_sum,
     layer_work,
 )
 from parrt.kernels.friction import (
@@ -115,7 +118,7 @@ from parrt.kernels.layout import (
     W_TOP,
     W_Z,
 )
-from parrt.kernels.loop import advance_tyre, band_step
+from parrt.kernels.loop import advance_tyre, advance_tyre_rank, band_step, threads_work
 from parrt.kernels.neighbours import mid_step_neighbours, neighbour_prediction
 from parrt.kernels.patch import end_velocity, nominal_pressure, release_brush, row_values
 from parrt.kernels.solve import (
@@ -128,6 +131,7 @@ from parrt.kernels.solve import (
     solve_sliding_speed,
 )
 from parrt.kernels.structure import newmark_step
+from parrt.kernels.sync import atomic_add, atomic_load, barrier, yield_processor
 from parrt.kernels.wear import (
     ARCHARD,
     ENERGY_RATE,
@@ -207,12 +211,13 @@ __all__ = [
     "TOTAL_FX", "TOTAL_FY", "TOTAL_FZ", "TOTAL_INPUT_POWER", "TOTAL_MX", "TOTAL_MZ",
     "TOTAL_NUMERICAL_POWER", "TOTAL_SLIDING", "TOTAL_WEAR_MASS", "UX", "UY", "VX", "VY",
     "WEAR_CODES", "W_BELL", "W_BRACKETED", "W_HI", "W_ITERATE", "W_LO", "W_MU", "W_SPEED",
-    "W_TOP", "W_Z", "advance_tyre", "band_step", "brush_layer_step", "creep_limited",
+    "W_TOP", "W_Z", "advance_tyre", "advance_tyre_rank", "atomic_add", "atomic_load",
+    "band_step", "barrier", "brush_layer_step", "creep_limited",
     "end_velocity", "flush_stale_caches", "friction_coefficient", "friction_table",
-    "layer_pool", "layer_step", "layer_step_threads", "layer_work",
+    "layer_pool", "layer_rows", "layer_step", "layer_sum", "layer_work",
     "log_speed_shape", "mid_step_neighbours", "neighbour_prediction", "newmark_step",
     "nominal_pressure", "pressure_factor", "pressure_factor_grid", "release_brush",
     "row_values", "sliding_speed", "solve_sliding_batch", "solve_sliding_speed",
     "speed_coefficient", "speed_independent", "static_coefficient", "static_friction",
-    "tabulated_coefficient", "wear_mass_increment",
+    "tabulated_coefficient", "threads_work", "wear_mass_increment", "yield_processor",
 ]

@@ -7,7 +7,7 @@ the road on the tyre; SI units throughout. Twin: ``tests/reference/brush_numpy.p
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from parrt.kernels.friction import (
     log_speed_shape,
@@ -202,7 +202,7 @@ def layer_work(n_w, n_y):
 
 @njit(cache=True, error_model="numpy")
 def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, old, totals,
-               work, part, band, pool=None, threads=None):
+               work, part, band):
     """:func:`brush_layer_step` with its arguments grouped and its work arrays
     (:func:`layer_work`) given, so that a time loop allocates them once.
 
@@ -246,17 +246,7 @@ def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, o
         ``(member_x, member_travel, band_width)``: positions of the window at the end of the
         whole step [m], and how far behind [m] and before [m] its row's trailing edge a brush
         is in the band.
-    pool : tuple, optional
-        :func:`layer_pool` of the window, for ``threads``.
-    threads : int, optional
-        Share the rows among this many threads (:func:`layer_step_threads`, the same result);
-        default this kernel, on one. (A ``None`` prunes the branch at compilation: the
-        one-thread kernel is compiled as it was.)
     """
-    if threads is not None:
-        layer_step_threads(state, window, footprint, edge_band, brushes, motion, dt, laws, old,
-                           totals, pool, part, band)
-        return
     kinematics, flags, pass_energy, wear_mass = state
     theta_index, x_position, y_position = window
     (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
@@ -573,22 +563,24 @@ def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, o
     totals[TOTAL_NUMERICAL_POWER] = numerical / dt
 
 
-@njit(cache=True, error_model="numpy", parallel=True)
-def layer_step_threads(state, window, footprint, edge_band, brushes, motion, dt, laws, old,
-                       totals, pool, part, band):
-    """:func:`layer_step` with its rows shared among threads; the same result to the bit.
+@njit(cache=True, error_model="numpy")
+def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, motion, dt, laws,
+               old, pool, part, band):
+    """:func:`layer_step` for the rows ``group, group + n_groups, ...`` only, their terms of
+    the totals recorded brush by brush in ``pool`` for :func:`layer_sum`.
 
     Within a step every brush reads only its own state and the neighbours' predicted
-    deflections in ``old`` (written before the step), and writes only its own state: the
-    rows are independent. The ``n_groups`` groups of :func:`layer_pool` take every
-    ``n_groups``-th row, each on a thread (``numba.prange``), and solve their own sliding
-    brushes (the batch solve is per brush, whatever the batch). Each brush's terms of the
-    totals are recorded where it sits, and summed afterwards on one thread in the order the
-    one-thread kernel adds them; the sum of a float is not associative, the order is what
-    makes the result independent of the threads.
+    deflections in ``old`` (written before the step), and writes only its own state and its
+    own records: groups of rows are independent, and ``n_groups`` threads may each advance
+    one at once (:func:`parrt.kernels.loop.advance_tyre_rank`). Each group solves its own
+    sliding brushes (the batch solve is per brush, whatever the batch). The arithmetic of a
+    brush is that of :func:`layer_step`, written out again (a shared function, not inlined,
+    halves the layer's speed).
 
     Parameters
     ----------
+    group, n_groups : int
+        Which group of rows, of how many.
     state, window, footprint : tuple
         As of :func:`layer_step`.
     edge_band : float
@@ -601,10 +593,8 @@ def layer_step_threads(state, window, footprint, edge_band, brushes, motion, dt,
         As of :func:`layer_step`.
     old : float64[n_w, n_y, 2]
         The neighbours' deflections [m].
-    totals : float64[N_TOTALS]
-        Out: the step's totals, as of :func:`brush_layer_step`.
     pool : tuple
-        :func:`layer_pool` of the window.
+        :func:`layer_pool` of the window and groups; the group's part is written.
     part : int
         Which brushes: 0 all, 1 outside the trailing band, 2 inside it.
     band : tuple
@@ -652,271 +642,287 @@ def layer_step_threads(state, window, footprint, edge_band, brushes, motion, dt,
         for j in range(n_y):
             band_low = min(band_low, trail_edge[j] - member_travel)
             band_high = max(band_high, trail_edge[j] + band_width)
-    n_groups = slide.shape[0]
-    for group in prange(n_groups):
-        # each group takes the rows group, group + n_groups, ...: its own brushes and records
-        n_slide = 0
-        for w in range(n_w):
-            for j in range(group, n_y, n_groups):
-                used[w, j] = 0
-                slid[w, j] = 0
-            if part == 2 and not band_low < member_x[w] < band_high:
-                continue
-            i = theta_index[w]
-            x_end = x_position[w]
-            for j in range(group, n_y, n_groups):
-                if part != 0:
-                    in_band = (trail_edge[j] - member_travel < member_x[w]
-                               < trail_edge[j] + band_width)
-                    if in_band != (part == 2):
-                        continue
-                if flags[i, j] == OUT and not (trail_edge[j] - travel < x_end
-                                               < lead_edge[j] + travel):
-                    # out of the patch, and every position of this step is beyond its ends
+    # the group takes the rows group, group + n_groups, ...: its own brushes and records
+    n_slide = 0
+    for w in range(n_w):
+        for j in range(group, n_y, n_groups):
+            used[w, j] = 0
+            slid[w, j] = 0
+        if part == 2 and not band_low < member_x[w] < band_high:
+            continue
+        i = theta_index[w]
+        x_end = x_position[w]
+        for j in range(group, n_y, n_groups):
+            if part != 0:
+                in_band = (trail_edge[j] - member_travel < member_x[w]
+                           < trail_edge[j] + band_width)
+                if in_band != (part == 2):
                     continue
-                y = y_position[j]
-                k = stiffness[j]
-                # on the pressure ramps at both ends the friction limit changes within a step
-                near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
-                             or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
-                n_sub = EDGE_SUBSTEPS if near_edge else 1
-                used[w, j] = n_sub
-                h_sub = dt / n_sub
-                k_around = k_around_row[j]
-                k_across = k_across_row[j]
-                k_total = k_total_row[j]
-                around_x = 0.0
-                around_y = 0.0
-                across_x = 0.0
-                across_y = 0.0
-                have_neighbours = False
-                for sub in range(n_sub):
-                    for t in range(N_TOTALS):
-                        record[w, j, sub, t] = 0.0
-                    # the brush moves through the patch at the rolling speed within the step
-                    x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
-                    x = x_step + 0.5 * rolling_speed * h_sub
-                    base_x = slip_x - yaw_rate * y
-                    # footprint pressure and friction factor, linearly interpolated in the row
-                    position = (x - grid_x0) / grid_dx
-                    k_low = int(np.floor(position))
-                    if k_low < 0 or k_low >= n_grid - 1:
-                        nominal = 0.0
-                        factor = 0.0
-                    else:
-                        frac = position - k_low
-                        nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
-                                                    + frac * pressure_grid[k_low + 1, j])
-                        factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
-                            k_low + 1, j]
-                    if nominal <= 0.0:
-                        if flags[i, j] != OUT:
-                            record[w, j, sub, TOTAL_EXIT_ENERGY] = release_brush(
-                                kinematics, flags, pass_energy, i, j, k, mass[j], base_x,
-                                slip_y + yaw_rate * x)
-                        continue
-                    if coupled and not have_neighbours:
-                        # Jacobi on the predicted deflections of the neighbours; the window
-                        # is consecutive around the belt, so its neighbours around are w -/+ 1
-                        have_neighbours = True
-                        if j > 0:
-                            across_x += old[w, j - 1, 0]
-                            across_y += old[w, j - 1, 1]
-                        if j < n_y - 1:
-                            across_x += old[w, j + 1, 0]
-                            across_y += old[w, j + 1, 1]
-                        if w > 0:
-                            around_x += old[w - 1, j, 0]
-                            around_y += old[w - 1, j, 1]
-                        if w < n_w - 1:
-                            around_x += old[w + 1, j, 0]
-                            around_y += old[w + 1, j, 1]
-                    normal_force = nominal * area[j] / land_ratio
-                    base_y = slip_y + yaw_rate * x
-                    flag = flags[i, j]
-                    u_x = kinematics[i, j, UX]
-                    u_y = kinematics[i, j, UY]
-                    v_x = kinematics[i, j, VX]
-                    v_y = kinematics[i, j, VY]
-                    h = h_sub
-                    if flag == OUT:
-                        # entered during this step: only the time since it crossed the edge counts
-                        if rolling_speed > 0.0:
-                            h = min(h_sub, max((lead_edge[j] - x_step) / rolling_speed, 0.0))
-                        elif rolling_speed < 0.0:
-                            h = min(h_sub, max((trail_edge[j] - x_step) / rolling_speed, 0.0))
-                        h = max(h, 1e-3 * h_sub)
-                        if h < h_sub:
-                            x = x_step + 0.5 * rolling_speed * h
-                            nominal, factor = row_values(pressure_grid, factor_grid, grid_x0,
-                                                         grid_dx, pressure_scale, x, j)
-                            if nominal <= 0.0:
-                                continue
-                            normal_force = nominal * area[j] / land_ratio
-                            base_y = slip_y + yaw_rate * x
-                        u_x = 0.0
-                        u_y = 0.0
-                        v_x = base_x
-                        v_y = base_y
-                        pass_energy[i, j] = 0.0
-                    # return mapping: the force that keeps the tip stuck, then the friction disc
-                    if h == dt:
-                        m_h = m_h_row[j]
-                        viscous = viscous_row[j]
-                    else:
-                        m_h = mass[j] / h
-                        viscous = 0.5 * k_total * h + damping[j]
-                    admittance = m_h + viscous
-                    drive_x = (m_h * v_x - k_total * u_x + k_around * around_x
-                               + k_across * across_x + viscous * base_x)
-                    drive_y = (m_h * v_y - k_total * u_y + k_around * around_y
-                               + k_across * across_y + viscous * base_y)
-                    # stick test on squares: the root (and its latency before the branch) only
-                    # for the sliding brushes
-                    drive2 = drive_x * drive_x + drive_y * drive_y
-                    limit = static_coefficient(friction_code, friction_params,
-                                               factor) * normal_force
-                    sticks = drive2 <= limit * limit
-                    drive = 0.0
-                    if not sticks:
-                        # sliding, the inertia too goes by the trapezoidal rule: the step's
-                        # velocity is the mean of its start and end velocities
-                        drive_x += m_h * v_x
-                        drive_y += m_h * v_y
-                        admittance += m_h
-                        drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
-                    if not sticks and n_sub == 1:
-                        # a whole step's slide: solved with the others after this loop
-                        slide_index[group, n_slide, 0] = i
-                        slide_index[group, n_slide, 1] = j
-                        slide_index[group, n_slide, 2] = w
-                        slide[group, S_FACTOR, n_slide] = factor
-                        slide[group, S_NORMAL, n_slide] = normal_force
-                        slide[group, S_ADMITTANCE, n_slide] = admittance
-                        slide[group, S_DRIVE, n_slide] = drive
-                        slide[group, S_GUESS, n_slide] = (np.sqrt(v_x * v_x + v_y * v_y)
-                                                          if flag == IN else 0.0)
-                        slide[group, S_DRIVE_X, n_slide] = drive_x
-                        slide[group, S_DRIVE_Y, n_slide] = drive_y
-                        slide[group, S_X, n_slide] = x
-                        slide[group, S_H, n_slide] = h
-                        slide[group, S_BASE_Y, n_slide] = base_y
-                        slide[group, S_VX, n_slide] = v_x
-                        slide[group, S_VY, n_slide] = v_y
-                        slide[group, S_UX, n_slide] = u_x
-                        slide[group, S_UY, n_slide] = u_y
-                        n_slide += 1
-                        continue
-                    if sticks:
-                        new_vx = 0.0
-                        new_vy = 0.0
-                        force_x = -drive_x
-                        force_y = -drive_y
-                        speed = 0.0
-                        power = 0.0
-                    else:
-                        guess = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
-                        speed, mu = solve_sliding_speed(
-                            friction_code, friction_params, friction_table, peak_z, bell_width,
-                            factor, normal_force, admittance, drive, guess)
-                        along_x = drive_x / drive
-                        along_y = drive_y / drive
-                        new_vx = speed * along_x
-                        new_vy = speed * along_y
-                        force_x = -mu * normal_force * along_x
-                        force_y = -mu * normal_force * along_y
-                        power = mu * normal_force * speed
-                        record[w, j, sub, TOTAL_SLIDING] = h
-                    rate_x = new_vx - base_x
-                    rate_y = new_vy - base_y
-                    rate2 = rate_x * rate_x + rate_y * rate_y
-                    end_vx, end_vy, lost_kinetic = end_velocity(sticks, new_vx, new_vy, v_x, v_y,
-                                                                base_x, base_y, mass[j])
-                    record[w, j, sub, TOTAL_NUMERICAL_POWER] = lost_kinetic
-                    kinematics[i, j, UX] = u_x + h * rate_x
-                    kinematics[i, j, UY] = u_y + h * rate_y
-                    kinematics[i, j, VX] = end_vx
-                    kinematics[i, j, VY] = end_vy
-                    flags[i, j] = IN
-                    pass_energy[i, j] += power * h
-                    dm = 0.0
-                    if power > 0.0:
-                        dm = wear_mass_increment(wear_code, wear_params, power, normal_force,
-                                                 area[j], width[j], speed, covered_row[j],
-                                                 pass_energy[i, j], rho, h)
-                    wear_mass[i, j] += dm
-                    record[w, j, sub, TOTAL_FX] = force_x * h
-                    record[w, j, sub, TOTAL_FY] = force_y * h
-                    record[w, j, sub, TOTAL_MZ] = (x * force_y - y * force_x) * h
-                    record[w, j, sub, TOTAL_FZ] = normal_force * h
-                    record[w, j, sub, TOTAL_MX] = y * normal_force * h
-                    record[w, j, sub, TOTAL_FRICTION_POWER] = power * h
-                    record[w, j, sub, TOTAL_DAMPING_POWER] = damping[j] * rate2 * h
-                    # x - y is x + (-y), to the bit
-                    record[w, j, sub, TOTAL_INPUT_POWER] = -((force_x * base_x + force_y * base_y)
-                                                             * h)
-                    record[w, j, sub, TOTAL_WEAR_MASS] = dm
-                    record[w, j, sub, TOTAL_CONTACT] = h
-        solve_sliding_batch(friction_code, friction_params, friction_table, peak_z,
-                            bell_width, n_slide, slide[group], solve_work[group],
-                            pending[group])
-        # the group's sliding brushes closed as in the loop above, written out again
-        for b in range(n_slide):
-            i = slide_index[group, b, 0]
-            j = slide_index[group, b, 1]
-            w = slide_index[group, b, 2]
-            speed = solve_work[group, W_SPEED, b]
-            mu = solve_work[group, W_MU, b]
-            normal_force = slide[group, S_NORMAL, b]
-            drive = slide[group, S_DRIVE, b]
-            h = slide[group, S_H, b]
-            x = slide[group, S_X, b]
+            if flags[i, j] == OUT and not (trail_edge[j] - travel < x_end
+                                           < lead_edge[j] + travel):
+                # out of the patch, and every position of this step is beyond its ends
+                continue
             y = y_position[j]
-            v_x = slide[group, S_VX, b]
-            v_y = slide[group, S_VY, b]
-            base_x = slip_x - yaw_rate * y
-            base_y = slide[group, S_BASE_Y, b]
-            along_x = slide[group, S_DRIVE_X, b] / drive
-            along_y = slide[group, S_DRIVE_Y, b] / drive
-            new_vx = speed * along_x
-            new_vy = speed * along_y
-            force_x = -mu * normal_force * along_x
-            force_y = -mu * normal_force * along_y
-            power = mu * normal_force * speed
-            rate_x = new_vx - base_x
-            rate_y = new_vy - base_y
-            rate2 = rate_x * rate_x + rate_y * rate_y
-            end_vx, end_vy, lost_kinetic = end_velocity(False, new_vx, new_vy, v_x, v_y,
-                                                        base_x, base_y, mass[j])
-            kinematics[i, j, UX] = slide[group, S_UX, b] + h * rate_x
-            kinematics[i, j, UY] = slide[group, S_UY, b] + h * rate_y
-            kinematics[i, j, VX] = end_vx
-            kinematics[i, j, VY] = end_vy
-            flags[i, j] = IN
-            pass_energy[i, j] += power * h
-            dm = 0.0
-            if power > 0.0:
-                dm = wear_mass_increment(wear_code, wear_params, power, normal_force,
-                                         area[j], width[j], speed, covered_row[j],
-                                         pass_energy[i, j], rho, h)
-            wear_mass[i, j] += dm
-            slid[w, j] = 1
-            deferred[w, j, TOTAL_FX] = force_x * h
-            deferred[w, j, TOTAL_FY] = force_y * h
-            deferred[w, j, TOTAL_MZ] = (x * force_y - y * force_x) * h
-            deferred[w, j, TOTAL_FZ] = normal_force * h
-            deferred[w, j, TOTAL_MX] = y * normal_force * h
-            deferred[w, j, TOTAL_FRICTION_POWER] = power * h
-            deferred[w, j, TOTAL_DAMPING_POWER] = damping[j] * rate2 * h
-            deferred[w, j, TOTAL_EXIT_ENERGY] = 0.0
-            deferred[w, j, TOTAL_WEAR_MASS] = dm
-            deferred[w, j, TOTAL_SLIDING] = h
-            deferred[w, j, TOTAL_CONTACT] = h
-            deferred[w, j, TOTAL_INPUT_POWER] = -((force_x * base_x + force_y * base_y) * h)
-            deferred[w, j, TOTAL_NUMERICAL_POWER] = lost_kinetic
-    # the totals summed in the order of the one-thread kernel: the brushes' own terms
-    # column by column and row by row, then the whole steps' slides in the order collected
-    # (the names below are not the loop's: a name the parallel loop assigns is its own)
+            k = stiffness[j]
+            # on the pressure ramps at both ends the friction limit changes within a step
+            near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
+                         or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
+            n_sub = EDGE_SUBSTEPS if near_edge else 1
+            used[w, j] = n_sub
+            h_sub = dt / n_sub
+            k_around = k_around_row[j]
+            k_across = k_across_row[j]
+            k_total = k_total_row[j]
+            around_x = 0.0
+            around_y = 0.0
+            across_x = 0.0
+            across_y = 0.0
+            have_neighbours = False
+            for sub in range(n_sub):
+                for t in range(N_TOTALS):
+                    record[w, j, sub, t] = 0.0
+                # the brush moves through the patch at the rolling speed within the step
+                x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
+                x = x_step + 0.5 * rolling_speed * h_sub
+                base_x = slip_x - yaw_rate * y
+                # footprint pressure and friction factor, linearly interpolated in the row
+                position = (x - grid_x0) / grid_dx
+                k_low = int(np.floor(position))
+                if k_low < 0 or k_low >= n_grid - 1:
+                    nominal = 0.0
+                    factor = 0.0
+                else:
+                    frac = position - k_low
+                    nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
+                                                + frac * pressure_grid[k_low + 1, j])
+                    factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
+                        k_low + 1, j]
+                if nominal <= 0.0:
+                    if flags[i, j] != OUT:
+                        record[w, j, sub, TOTAL_EXIT_ENERGY] = release_brush(
+                            kinematics, flags, pass_energy, i, j, k, mass[j], base_x,
+                            slip_y + yaw_rate * x)
+                    continue
+                if coupled and not have_neighbours:
+                    # Jacobi on the predicted deflections of the neighbours; the window
+                    # is consecutive around the belt, so its neighbours around are w -/+ 1
+                    have_neighbours = True
+                    if j > 0:
+                        across_x += old[w, j - 1, 0]
+                        across_y += old[w, j - 1, 1]
+                    if j < n_y - 1:
+                        across_x += old[w, j + 1, 0]
+                        across_y += old[w, j + 1, 1]
+                    if w > 0:
+                        around_x += old[w - 1, j, 0]
+                        around_y += old[w - 1, j, 1]
+                    if w < n_w - 1:
+                        around_x += old[w + 1, j, 0]
+                        around_y += old[w + 1, j, 1]
+                normal_force = nominal * area[j] / land_ratio
+                base_y = slip_y + yaw_rate * x
+                flag = flags[i, j]
+                u_x = kinematics[i, j, UX]
+                u_y = kinematics[i, j, UY]
+                v_x = kinematics[i, j, VX]
+                v_y = kinematics[i, j, VY]
+                h = h_sub
+                if flag == OUT:
+                    # entered during this step: only the time since it crossed the edge counts
+                    if rolling_speed > 0.0:
+                        h = min(h_sub, max((lead_edge[j] - x_step) / rolling_speed, 0.0))
+                    elif rolling_speed < 0.0:
+                        h = min(h_sub, max((trail_edge[j] - x_step) / rolling_speed, 0.0))
+                    h = max(h, 1e-3 * h_sub)
+                    if h < h_sub:
+                        x = x_step + 0.5 * rolling_speed * h
+                        nominal, factor = row_values(pressure_grid, factor_grid, grid_x0,
+                                                     grid_dx, pressure_scale, x, j)
+                        if nominal <= 0.0:
+                            continue
+                        normal_force = nominal * area[j] / land_ratio
+                        base_y = slip_y + yaw_rate * x
+                    u_x = 0.0
+                    u_y = 0.0
+                    v_x = base_x
+                    v_y = base_y
+                    pass_energy[i, j] = 0.0
+                # return mapping: the force that keeps the tip stuck, then the friction disc
+                if h == dt:
+                    m_h = m_h_row[j]
+                    viscous = viscous_row[j]
+                else:
+                    m_h = mass[j] / h
+                    viscous = 0.5 * k_total * h + damping[j]
+                admittance = m_h + viscous
+                drive_x = (m_h * v_x - k_total * u_x + k_around * around_x
+                           + k_across * across_x + viscous * base_x)
+                drive_y = (m_h * v_y - k_total * u_y + k_around * around_y
+                           + k_across * across_y + viscous * base_y)
+                # stick test on squares: the root (and its latency before the branch) only
+                # for the sliding brushes
+                drive2 = drive_x * drive_x + drive_y * drive_y
+                limit = static_coefficient(friction_code, friction_params,
+                                           factor) * normal_force
+                sticks = drive2 <= limit * limit
+                drive = 0.0
+                if not sticks:
+                    # sliding, the inertia too goes by the trapezoidal rule: the step's
+                    # velocity is the mean of its start and end velocities
+                    drive_x += m_h * v_x
+                    drive_y += m_h * v_y
+                    admittance += m_h
+                    drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
+                if not sticks and n_sub == 1:
+                    # a whole step's slide: solved with the others after this loop
+                    slide_index[group, n_slide, 0] = i
+                    slide_index[group, n_slide, 1] = j
+                    slide_index[group, n_slide, 2] = w
+                    slide[group, S_FACTOR, n_slide] = factor
+                    slide[group, S_NORMAL, n_slide] = normal_force
+                    slide[group, S_ADMITTANCE, n_slide] = admittance
+                    slide[group, S_DRIVE, n_slide] = drive
+                    slide[group, S_GUESS, n_slide] = (np.sqrt(v_x * v_x + v_y * v_y)
+                                                      if flag == IN else 0.0)
+                    slide[group, S_DRIVE_X, n_slide] = drive_x
+                    slide[group, S_DRIVE_Y, n_slide] = drive_y
+                    slide[group, S_X, n_slide] = x
+                    slide[group, S_H, n_slide] = h
+                    slide[group, S_BASE_Y, n_slide] = base_y
+                    slide[group, S_VX, n_slide] = v_x
+                    slide[group, S_VY, n_slide] = v_y
+                    slide[group, S_UX, n_slide] = u_x
+                    slide[group, S_UY, n_slide] = u_y
+                    n_slide += 1
+                    continue
+                if sticks:
+                    new_vx = 0.0
+                    new_vy = 0.0
+                    force_x = -drive_x
+                    force_y = -drive_y
+                    speed = 0.0
+                    power = 0.0
+                else:
+                    guess = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
+                    speed, mu = solve_sliding_speed(
+                        friction_code, friction_params, friction_table, peak_z, bell_width,
+                        factor, normal_force, admittance, drive, guess)
+                    along_x = drive_x / drive
+                    along_y = drive_y / drive
+                    new_vx = speed * along_x
+                    new_vy = speed * along_y
+                    force_x = -mu * normal_force * along_x
+                    force_y = -mu * normal_force * along_y
+                    power = mu * normal_force * speed
+                    record[w, j, sub, TOTAL_SLIDING] = h
+                rate_x = new_vx - base_x
+                rate_y = new_vy - base_y
+                rate2 = rate_x * rate_x + rate_y * rate_y
+                end_vx, end_vy, lost_kinetic = end_velocity(sticks, new_vx, new_vy, v_x, v_y,
+                                                            base_x, base_y, mass[j])
+                record[w, j, sub, TOTAL_NUMERICAL_POWER] = lost_kinetic
+                kinematics[i, j, UX] = u_x + h * rate_x
+                kinematics[i, j, UY] = u_y + h * rate_y
+                kinematics[i, j, VX] = end_vx
+                kinematics[i, j, VY] = end_vy
+                flags[i, j] = IN
+                pass_energy[i, j] += power * h
+                dm = 0.0
+                if power > 0.0:
+                    dm = wear_mass_increment(wear_code, wear_params, power, normal_force,
+                                             area[j], width[j], speed, covered_row[j],
+                                             pass_energy[i, j], rho, h)
+                wear_mass[i, j] += dm
+                record[w, j, sub, TOTAL_FX] = force_x * h
+                record[w, j, sub, TOTAL_FY] = force_y * h
+                record[w, j, sub, TOTAL_MZ] = (x * force_y - y * force_x) * h
+                record[w, j, sub, TOTAL_FZ] = normal_force * h
+                record[w, j, sub, TOTAL_MX] = y * normal_force * h
+                record[w, j, sub, TOTAL_FRICTION_POWER] = power * h
+                record[w, j, sub, TOTAL_DAMPING_POWER] = damping[j] * rate2 * h
+                # x - y is x + (-y), to the bit
+                record[w, j, sub, TOTAL_INPUT_POWER] = -((force_x * base_x + force_y * base_y)
+                                                         * h)
+                record[w, j, sub, TOTAL_WEAR_MASS] = dm
+                record[w, j, sub, TOTAL_CONTACT] = h
+    solve_sliding_batch(friction_code, friction_params, friction_table, peak_z,
+                        bell_width, n_slide, slide[group], solve_work[group],
+                        pending[group])
+    # the group's sliding brushes closed as in the loop above, written out again
+    for b in range(n_slide):
+        i = slide_index[group, b, 0]
+        j = slide_index[group, b, 1]
+        w = slide_index[group, b, 2]
+        speed = solve_work[group, W_SPEED, b]
+        mu = solve_work[group, W_MU, b]
+        normal_force = slide[group, S_NORMAL, b]
+        drive = slide[group, S_DRIVE, b]
+        h = slide[group, S_H, b]
+        x = slide[group, S_X, b]
+        y = y_position[j]
+        v_x = slide[group, S_VX, b]
+        v_y = slide[group, S_VY, b]
+        base_x = slip_x - yaw_rate * y
+        base_y = slide[group, S_BASE_Y, b]
+        along_x = slide[group, S_DRIVE_X, b] / drive
+        along_y = slide[group, S_DRIVE_Y, b] / drive
+        new_vx = speed * along_x
+        new_vy = speed * along_y
+        force_x = -mu * normal_force * along_x
+        force_y = -mu * normal_force * along_y
+        power = mu * normal_force * speed
+        rate_x = new_vx - base_x
+        rate_y = new_vy - base_y
+        rate2 = rate_x * rate_x + rate_y * rate_y
+        end_vx, end_vy, lost_kinetic = end_velocity(False, new_vx, new_vy, v_x, v_y,
+                                                    base_x, base_y, mass[j])
+        kinematics[i, j, UX] = slide[group, S_UX, b] + h * rate_x
+        kinematics[i, j, UY] = slide[group, S_UY, b] + h * rate_y
+        kinematics[i, j, VX] = end_vx
+        kinematics[i, j, VY] = end_vy
+        flags[i, j] = IN
+        pass_energy[i, j] += power * h
+        dm = 0.0
+        if power > 0.0:
+            dm = wear_mass_increment(wear_code, wear_params, power, normal_force,
+                                     area[j], width[j], speed, covered_row[j],
+                                     pass_energy[i, j], rho, h)
+        wear_mass[i, j] += dm
+        slid[w, j] = 1
+        deferred[w, j, TOTAL_FX] = force_x * h
+        deferred[w, j, TOTAL_FY] = force_y * h
+        deferred[w, j, TOTAL_MZ] = (x * force_y - y * force_x) * h
+        deferred[w, j, TOTAL_FZ] = normal_force * h
+        deferred[w, j, TOTAL_MX] = y * normal_force * h
+        deferred[w, j, TOTAL_FRICTION_POWER] = power * h
+        deferred[w, j, TOTAL_DAMPING_POWER] = damping[j] * rate2 * h
+        deferred[w, j, TOTAL_EXIT_ENERGY] = 0.0
+        deferred[w, j, TOTAL_WEAR_MASS] = dm
+        deferred[w, j, TOTAL_SLIDING] = h
+        deferred[w, j, TOTAL_CONTACT] = h
+        deferred[w, j, TOTAL_INPUT_POWER] = -((force_x * base_x + force_y * base_y) * h)
+        deferred[w, j, TOTAL_NUMERICAL_POWER] = lost_kinetic
+
+
+@njit(cache=True, error_model="numpy")
+def layer_sum(pool, dt, totals):
+    """The totals of a step whose rows :func:`layer_rows` advanced, summed in the order of
+    the one-thread kernel (:func:`layer_step`): the brushes' own terms column by column and
+    row by row, then the whole steps' slides in the order it collects them. Floating-point
+    addition is not associative; this order makes the totals those of one thread to the bit
+    (adding the +0.0 of a term a brush did not have changes no sum: none is ever -0.0).
+
+    Parameters
+    ----------
+    pool : tuple
+        :func:`layer_pool` the groups recorded into.
+    dt : float
+        Step [s].
+    totals : float64[N_TOTALS]
+        Out: the step's totals, as of :func:`brush_layer_step`.
+    """
+    record, used, deferred, slid = pool[4], pool[5], pool[6], pool[7]
+    n_w, n_y = used.shape
     sums = np.zeros(N_TOTALS)
     for column in range(n_w):
         for row in range(n_y):
@@ -936,8 +942,8 @@ def layer_step_threads(state, window, footprint, edge_band, brushes, motion, dt,
 
 @njit(cache=True, error_model="numpy")
 def layer_pool(n_w, n_y, n_groups):
-    """Work arrays of :func:`layer_step_threads` for a window of ``n_w`` by ``n_y`` brushes
-    shared among ``n_groups`` groups of rows.
+    """Work arrays of :func:`layer_rows` and :func:`layer_sum` for a window of ``n_w`` by
+    ``n_y`` brushes shared among ``n_groups`` groups of rows.
 
     Parameters
     ----------

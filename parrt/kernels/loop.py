@@ -11,7 +11,9 @@ from numba import njit
 
 from parrt.kernels.brush import (
     layer_pool,
+    layer_rows,
     layer_step,
+    layer_sum,
     layer_work,
 )
 from parrt.kernels.layout import (
@@ -38,11 +40,12 @@ from parrt.kernels.neighbours import (
 from parrt.kernels.structure import (
     newmark_step,
 )
+from parrt.kernels.sync import barrier
 
 
 @njit(cache=True, error_model="numpy")
 def band_step(state, window, footprint, edge_band, band_substeps, band_width, brushes, motion,
-              dt, laws, scratch, totals, work, pool=None, threads=None):
+              dt, laws, scratch, totals, work):
     """One step of the brush layer with its trailing band sub-stepped (``band_substeps`` of
     :func:`advance_tyre`); ``totals`` as of :func:`~parrt.kernels.brush.layer_step` for the
     whole step.
@@ -77,10 +80,6 @@ def band_step(state, window, footprint, edge_band, band_substeps, band_width, br
         Out: the step's totals.
     work : tuple
         :func:`~parrt.kernels.brush.layer_work` of the window.
-    pool : tuple, optional
-        :func:`~parrt.kernels.brush.layer_pool` of the window, for ``threads``.
-    threads : int, optional
-        Threads of the brush layer (:func:`~parrt.kernels.brush.layer_step`).
     """
     kinematics, flags = state[0], state[1]
     theta_index, x_position, y_position = window
@@ -106,7 +105,7 @@ def band_step(state, window, footprint, edge_band, band_substeps, band_width, br
         # the sub-steps resolve the band's ramp themselves: no edge sub-steps within them
         # but for the brushes that cross the edge
         layer_step(state, sub_window, footprint, 0.0, brushes, motion, h, laws, old, totals,
-                   work, 2, band, pool, threads)
+                   work, 2, band)
         for t in range(N_TOTALS):
             # rates over the sub-step count for its share of the step; energies as they are
             if t in (TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS):
@@ -114,7 +113,7 @@ def band_step(state, window, footprint, edge_band, band_substeps, band_width, br
             else:
                 band_totals[t] += totals[t] / band_substeps
     layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, old_rest, totals,
-               work, 1, band, pool, threads)
+               work, 1, band)
     for t in range(N_TOTALS):
         totals[t] += band_totals[t]
 
@@ -127,8 +126,7 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
                  coupling, friction_code, friction_params, friction_table, wear_code,
                  wear_params, rho, land_ratio, window_half_length, rolling_radius, hub_vx,
                  hub_vy, hub_spin, camber_yaw_rate, rigid, displacement, velocity, acceleration,
-                 mass_matrix, damping_matrix, effective_inverse, totals_record, state_record,
-                 threads=None):
+                 mass_matrix, damping_matrix, effective_inverse, totals_record, state_record):
     """Advance the tyre on imposed hub motion by ``n_steps`` steps of ``dt``.
 
     The brush layer is stepped first with the plate velocity of the previous step, then the
@@ -216,11 +214,6 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         (:func:`~parrt.kernels.brush.brush_layer_step`'s ``totals``).
     state_record : float64[n_steps, N_STRUCTURE]
         Out: the structural displacements after each step.
-    threads : int, optional
-        Share the brush layer's rows among this many groups, one per thread of numba's pool
-        (the caller sets its size, ``numba.set_num_threads``): the same result to the bit
-        (:func:`~parrt.kernels.brush.layer_step_threads`). Default ``None``: the one-thread
-        kernel, compiled without the parallel one.
     """
     n_theta = kinematics.shape[0]
     n_y = kinematics.shape[1]
@@ -248,7 +241,6 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
             land_ratio)
     scratch = (old, old_rest, x_sub, x_mid, band_totals)
     work = layer_work(n_w, n_y)
-    pool = layer_pool(n_w, n_y, 1 if threads is None else threads)
     for step in range(n_steps):
         ring_spin = hub_spin + (0.0 if rigid else velocity[RING_TORSION])
         rotation[0] += ring_spin * dt
@@ -281,14 +273,14 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         motion = (slip_x, slip_y, yaw_rate, rolling_speed, travel)
         if banded:
             band_step(state, window, footprint, edge_band, band_substeps, band_width, brushes,
-                      motion, dt, laws, scratch, totals, work, pool, threads)
+                      motion, dt, laws, scratch, totals, work)
         else:
             if coupled:
                 mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position,
                                     slip_x, slip_y, yaw_rate, rolling_speed, dt, trail_edge,
                                     x_mid)
             layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, old,
-                       totals, work, 0, (x_position, 0.0, 0.0), pool, threads)
+                       totals, work, 0, (x_position, 0.0, 0.0))
         for t in range(N_TOTALS):
             totals_record[step, t] = totals[t]
         if not rigid:
@@ -303,3 +295,165 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
                          damping_matrix, effective_inverse, dt)
         for r in range(N_STRUCTURE):
             state_record[step, r] = displacement[r]
+
+
+@njit(cache=True, error_model="numpy")
+def threads_work(n_theta, n_y, window_half_length, rolling_radius, n_threads):
+    """The arrays the threads of :func:`advance_tyre_rank` share, for a belt of ``n_theta``
+    by ``n_y`` brushes.
+
+    Parameters
+    ----------
+    n_theta, n_y : int
+        Brushes around the belt and rows.
+    window_half_length, rolling_radius : float
+        As of :func:`advance_tyre` [m].
+    n_threads : int
+        Threads.
+
+    Returns
+    -------
+    tuple
+        ``(sync, theta_index, x_position, old, motion, pool)``: the barrier's counters
+        (:func:`~parrt.kernels.sync.barrier`), the window, the neighbours' predicted
+        deflections, the step's ``(slip_x, slip_y, yaw_rate, rolling_speed, travel)`` and the
+        brush layer's records (:func:`~parrt.kernels.brush.layer_pool`).
+    """
+    pitch_angle = 2.0 * np.pi / n_theta
+    half_count = int(np.ceil(window_half_length / (rolling_radius * pitch_angle))) + 1
+    n_w = 2 * half_count + 1
+    return (np.zeros(2, dtype=np.int64), np.zeros(n_w, dtype=np.int64), np.zeros(n_w),
+            np.zeros((n_w, n_y, 2)), np.zeros(5), layer_pool(n_w, n_y, n_threads))
+
+
+@njit(cache=True, error_model="numpy", nogil=True)
+def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics, flags,
+                      pass_energy, wear_mass, y_position, pressure_grid, factor_grid, grid_x0,
+                      grid_dx, pressure_scale, lead_edge, trail_edge, contact_length,
+                      edge_band, band_substeps, band_width, mass, stiffness, damping, area,
+                      width, coupling, friction_code, friction_params, friction_table,
+                      wear_code, wear_params, rho, land_ratio, window_half_length,
+                      rolling_radius, hub_vx, hub_vy, hub_spin, camber_yaw_rate, rigid,
+                      displacement, velocity, acceleration, mass_matrix, damping_matrix,
+                      effective_inverse, totals_record, state_record):
+    """The part of thread ``rank`` of ``n_threads`` in :func:`advance_tyre`, which all of them,
+    started together on the same arguments, run to the same result as :func:`advance_tyre`
+    on one thread, to the bit.
+
+    Each step thread 0 moves the belt, places the window and predicts the neighbours'
+    deflections; at a :func:`~parrt.kernels.sync.barrier` every thread advances its group of
+    rows (:func:`~parrt.kernels.brush.layer_rows`, rows ``rank, rank + n_threads, ...``);
+    at a second, thread 0 sums the totals in the one-thread order
+    (:func:`~parrt.kernels.brush.layer_sum`) and steps the structure, the others already
+    waiting for the next step. With the trailing band sub-stepped (``band_substeps`` > 1 and
+    coupled brushes) thread 0 advances the whole layer alone. Runs without the GIL, from as
+    many Python threads (:func:`parrt.stepper.advance`).
+
+    Parameters
+    ----------
+    rank, n_threads : int
+        Which thread, of how many.
+    shared : tuple
+        :func:`threads_work`, the same for all the threads.
+    n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position
+        As of :func:`advance_tyre`.
+    pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge
+        As of :func:`advance_tyre`.
+    contact_length, edge_band, band_substeps, band_width, mass, stiffness, damping, area
+        As of :func:`advance_tyre`.
+    width, coupling, friction_code, friction_params, friction_table, wear_code, wear_params
+        As of :func:`advance_tyre`.
+    rho, land_ratio, window_half_length, rolling_radius, hub_vx, hub_vy, hub_spin
+        As of :func:`advance_tyre`.
+    camber_yaw_rate, rigid, displacement, velocity, acceleration, mass_matrix
+        As of :func:`advance_tyre`.
+    damping_matrix, effective_inverse, totals_record, state_record
+        As of :func:`advance_tyre`; written by thread 0.
+    """
+    sync, theta_index, x_position, old, motion_box, pool = shared
+    n_theta = kinematics.shape[0]
+    n_y = kinematics.shape[1]
+    pitch_angle = 2.0 * np.pi / n_theta
+    half_count = int(np.ceil(window_half_length / (rolling_radius * pitch_angle))) + 1
+    n_w = 2 * half_count + 1
+    old_rest = np.zeros((n_w, n_y, 2))
+    x_sub = np.zeros(n_w)
+    x_mid = np.zeros(n_w)
+    band_totals = np.zeros(N_TOTALS)
+    totals = np.zeros(N_TOTALS)
+    force = np.zeros(N_STRUCTURE)
+    coupled = coupling[0] > 0.0 or coupling[1] > 0.0
+    banded = coupled and band_substeps > 1
+    state = (kinematics, flags, pass_energy, wear_mass)
+    window = (theta_index, x_position, y_position)
+    footprint = (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
+                 trail_edge, contact_length)
+    brushes = (mass, stiffness, damping, area, width, coupling)
+    laws = (friction_code, friction_params, friction_table, wear_code, wear_params, rho,
+            land_ratio)
+    scratch = (old, old_rest, x_sub, x_mid, band_totals)
+    work = layer_work(n_w, n_y)
+    band = (x_position, 0.0, 0.0)
+    for step in range(n_steps):
+        if rank == 0:
+            # as advance_tyre, statement for statement (the tests hold the two to the bit)
+            ring_spin = hub_spin + (0.0 if rigid else velocity[RING_TORSION])
+            rotation[0] += ring_spin * dt
+            centre = int(np.floor(rotation[0] / pitch_angle + 0.5))
+            for w in range(n_w):
+                index = centre - half_count + w
+                theta_index[w] = index % n_theta
+                x_position[w] = rolling_radius * (index * pitch_angle - rotation[0])
+            if rigid:
+                plate_yaw = displacement[PLATE_YAW]
+                plate_vx = 0.0
+                plate_vy = 0.0
+                plate_yaw_rate = 0.0
+            else:
+                plate_yaw = displacement[PLATE_YAW]
+                plate_vx = velocity[PLATE_X]
+                plate_vy = velocity[PLATE_Y]
+                plate_yaw_rate = velocity[PLATE_YAW]
+            cos_yaw = np.cos(plate_yaw)
+            sin_yaw = np.sin(plate_yaw)
+            road_x = hub_vx * cos_yaw + hub_vy * sin_yaw
+            road_y = -hub_vx * sin_yaw + hub_vy * cos_yaw
+            rolling_speed = ring_spin * rolling_radius
+            motion_box[0] = road_x + plate_vx - rolling_speed
+            motion_box[1] = road_y + plate_vy
+            motion_box[2] = plate_yaw_rate + camber_yaw_rate
+            motion_box[3] = rolling_speed
+            motion_box[4] = np.sqrt(hub_vx * hub_vx + hub_vy * hub_vy)
+            motion = (motion_box[0], motion_box[1], motion_box[2], motion_box[3],
+                      motion_box[4])
+            if banded:
+                band_step(state, window, footprint, edge_band, band_substeps, band_width,
+                          brushes, motion, dt, laws, scratch, totals, work)
+            elif coupled:
+                mid_step_neighbours(old, kinematics, flags, theta_index, x_position,
+                                    y_position, motion[0], motion[1], motion[2], motion[3],
+                                    dt, trail_edge, x_mid)
+        barrier(sync, n_threads)
+        if not banded:
+            motion = (motion_box[0], motion_box[1], motion_box[2], motion_box[3],
+                      motion_box[4])
+            layer_rows(rank, n_threads, state, window, footprint, edge_band, brushes, motion,
+                       dt, laws, old, pool, 0, band)
+        barrier(sync, n_threads)
+        if rank == 0:
+            if not banded:
+                layer_sum(pool, dt, totals)
+            for t in range(N_TOTALS):
+                totals_record[step, t] = totals[t]
+            if not rigid:
+                for r in range(N_STRUCTURE):
+                    force[r] = 0.0
+                force[PLATE_X] = totals[TOTAL_FX]
+                force[PLATE_Y] = totals[TOTAL_FY]
+                force[PLATE_YAW] = totals[TOTAL_MZ]
+                force[RING_Z] = totals[TOTAL_FZ]
+                force[RING_CAMBER] = totals[TOTAL_MX]
+                newmark_step(displacement, velocity, acceleration, force, mass_matrix,
+                             damping_matrix, effective_inverse, dt)
+            for r in range(N_STRUCTURE):
+                state_record[step, r] = displacement[r]

@@ -1,26 +1,26 @@
 """The brush layer shared among threads gives the one-thread result to the last bit.
 
 Within a step each brush reads its own state and its neighbours' deflections predicted before
-the step, and writes only its own state; the threaded kernel
-(:func:`parrt.kernels.layer_step_threads`) gives each thread every n-th row and sums the
-totals afterwards in the one-thread kernel's order. Floating-point addition is not
-associative, so any other order (per-thread partial sums, say) would differ in the last bits:
-the tests below ask for equal bits, not closeness, on every array the time loop writes, and
-the threaded kernel against the numpy twin as the one-thread kernel is.
+the step, and writes only its own state; the threaded loop
+(:func:`parrt.kernels.advance_tyre_rank`, run by :func:`parrt.stepper.run_threads`) gives
+each thread every n-th row and sums the totals afterwards in the one-thread kernel's order.
+Floating-point addition is not associative, so any other order (per-thread partial sums, say)
+would differ in the last bits: the tests below ask for equal bits, not closeness, on every
+array the time loop writes, and the threaded loop against the numpy twin as the one-thread
+kernel is.
 """
 
 from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 import pytest
 
 from parrt import kernels
 from parrt.model import TyreModel
 from parrt.rig import RigCondition, simulate
-from parrt.stepper import trailing_band
+from parrt.stepper import run_threads, trailing_band
 from tests.parrt.test_kernel_twins import (
     FZ,
     SPEED,
@@ -31,10 +31,6 @@ from tests.parrt.test_kernel_twins import (
 )
 from tests.reference import kernels_numpy as twin
 
-# numba's pool holds NUMBA_NUM_THREADS threads (the cores, unless set lower); more groups
-# than threads is allowed, each thread then taking several groups
-POOL = max(1, min(2, numba.config.NUMBA_NUM_THREADS))
-
 CASES = [("savkoor", "energy_rate", False, None, 1),  # coupled, on the carcass
          ("savkoor", "power_law", True, None, 1),  # rigid carcass
          ("coulomb", "energy_rate_evolution", False, 0.0, 1),  # uncoupled brushes
@@ -42,7 +38,12 @@ CASES = [("savkoor", "energy_rate", False, None, 1),  # coupled, on the carcass
          ("huemer", "archard", False, None, 3)]
 
 
-def run_small(model: TyreModel, rigid: bool, band_substeps: int, advance, threads=None):
+def on_threads(threads: int):
+    """advance_tyre's arguments run on ``threads`` threads."""
+    return lambda *arguments: run_threads(arguments, threads)
+
+
+def run_small(model: TyreModel, rigid: bool, band_substeps: int, advance):
     """50 steps of the small-grid tyre cornering and braking; the state and the records."""
     grid = model.grid
     footprint = model.footprint(FZ)
@@ -64,7 +65,6 @@ def run_small(model: TyreModel, rigid: bool, band_substeps: int, advance, thread
         state.displacement[:] = structure.static_deflection(force)
     totals = np.zeros((n_steps, kernels.N_TOTALS))
     record = np.zeros((n_steps, kernels.N_STRUCTURE))
-    extra = () if threads is None else (threads,)
     advance(n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
             state.wear_mass, grid.y_centres, footprint.pressure, model.factor_grid(footprint),
             footprint.x0, footprint.dx, 1.0, footprint.lead, footprint.trail, footprint.length,
@@ -74,7 +74,7 @@ def run_small(model: TyreModel, rigid: bool, band_substeps: int, advance, thread
             model.tyre.values["land_ratio"], -footprint.x0, radius, hub_vx, hub_vy, spin,
             model.camber_yaw_rate(spin, camber), rigid, state.displacement, state.velocity,
             state.acceleration, structure.mass, structure.damping,
-            structure.effective_inverse(dt), totals, record, *extra)
+            structure.effective_inverse(dt), totals, record)
     return state, totals, record
 
 
@@ -95,11 +95,11 @@ def test_threads_give_the_one_thread_bits_and_match_the_twin(reference_tyre, fri
                                                              rigid, coupling, band_substeps):
     model = small_model(reference_tyre, friction, wear, coupling)
     one = run_small(model, rigid, band_substeps, kernels.advance_tyre)
-    numba.set_num_threads(POOL)
     context = f"{friction}/{wear}, rigid={rigid}, band sub-steps {band_substeps}"
-    # 1 group (the threaded kernel alone), 2 (one per core), 3 (uneven: rows 0 and 3, 1, 2)
+    # 1 thread (the threaded loop alone), 2 (one per core), 3 (uneven: rows 0 and 3, 1, 2;
+    # more threads than cores)
     for threads in (1, 2, 3):
-        shared = run_small(model, rigid, band_substeps, kernels.advance_tyre, threads)
+        shared = run_small(model, rigid, band_substeps, on_threads(threads))
         assert_same_bits(one, shared, f"{context}, {threads} threads")
     # the threaded kernel's own twin check (the twin knows nothing of threads)
     state_k, totals_k, _ = shared
@@ -121,7 +121,7 @@ def test_a_reference_tyre_history_on_two_threads_is_the_one_thread_history(refer
     model = TyreModel(reference_tyre)
     condition = RigCondition(20.0, math.radians(3.0), 0.02, math.radians(1.0), 4500.0)
     one = simulate(model, condition, 6e-3)
-    two = simulate(model, condition, 6e-3, threads=POOL if POOL > 1 else 2)
+    two = simulate(model, condition, 6e-3, threads=2)
     assert one.totals.tobytes() == two.totals.tobytes()
     assert one.structure.tobytes() == two.structure.tobytes()
     for name in ("kinematics", "flags", "pass_energy", "wear_mass", "displacement"):
