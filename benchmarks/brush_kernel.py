@@ -4,10 +4,15 @@ Full tyre (brushes, ring, plate) at the default step, one core, after compilatio
 with the pure-numpy twin of the kernel (tests/reference) side by side. Prints brush updates per
 second and wall time per brush-step (a brush in contact for one step, sub-steps counted by
 their share of it), the real-time factor (simulated seconds per wall second) and the speed-up.
-Wall times are noisy on a shared machine: compare kernel variants in one process, alternating.
-Run:
+Then the same tyre with its brush layer on all cores (``threads`` of parrt.rig.simulate, one
+per core): one thread and all cores measured alternately ``--repeats`` times, each figure
+printed, the medians giving ``rtf_one_tyre`` and ``rtf_one_tyre_all_cores``, and
+``parallel_efficiency = rtf_all / (rtf_1 * cores)``; the load average before and after, as
+another process sharing the cores lowers the threaded figure most (its threads wait for
+each other twice a step). Wall times are noisy on a shared machine: compare kernel variants
+in one process, alternating. Run:
 
-    python benchmarks/brush_kernel.py [--simulated 0.2]
+    python benchmarks/brush_kernel.py [--simulated 0.2] [--threads N] [--repeats 3]
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import statistics
 import sys
 import time
 from pathlib import Path
@@ -32,9 +38,9 @@ from parrt.rig import RigCondition, simulate, steady_state, time_step  # noqa: E
 from tests.reference.loop_numpy import advance_tyre as numpy_advance  # noqa: E402
 
 
-def measure(model, condition, duration, kernel=None):
+def measure(model, condition, duration, kernel=None, threads=1):
     start = steady_state(model, condition).state
-    kwargs = {} if kernel is None else {"kernel": kernel}
+    kwargs = {"threads": threads} if kernel is None else {"kernel": kernel}
     began = time.perf_counter()
     run = simulate(model, condition, duration, state=start, **kwargs)
     wall = time.perf_counter() - began
@@ -46,15 +52,33 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--simulated", type=float, default=0.2, help="simulated seconds [s]")
     parser.add_argument("--numpy-steps", type=int, default=60, help="steps for the numpy twin")
+    parser.add_argument("--threads", type=int, default=len(os.sched_getaffinity(0)),
+                        help="threads of the all-cores runs (default: the usable cores)")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="alternated one-thread and all-cores runs")
     args = parser.parse_args()
+    load_before = os.getloadavg()
     tyre = load_tyre(ROOT / "scenarios" / "tyres" / "reference_195_65_R15.yaml")
     model = TyreModel(tyre)
     condition = RigCondition(20.0, math.radians(3.0), 0.0, 0.0, 4500.0)
     dt = time_step(model, condition)
     measure(model, condition, 20 * dt)  # compile (or load the cache)
-    run, wall, updates = measure(model, condition, args.simulated)
+    measure(model, condition, 20 * dt, threads=args.threads)
+    walls = {1: [], args.threads: []}
+    runs = {}
+    for _ in range(args.repeats):
+        for threads in walls:
+            runs[threads], wall, updates = measure(model, condition, args.simulated,
+                                                   threads=threads)
+            walls[threads].append(wall)
+    run = runs[1]
+    same_bits = (runs[1].totals.tobytes() == runs[args.threads].totals.tobytes()
+                 and runs[1].structure.tobytes() == runs[args.threads].structure.tobytes())
+    wall = statistics.median(walls[1])
     numba_rate = updates / wall
     rtf = args.simulated / wall
+    rtf_all = args.simulated / statistics.median(walls[args.threads])
+    efficiency = rtf_all / (rtf * args.threads)
     twin_run, twin_wall, twin_updates = measure(model, condition, args.numpy_steps * dt,
                                                 kernel=numpy_advance)
     numpy_rate = twin_updates / twin_wall
@@ -67,9 +91,19 @@ def main() -> None:
     print(f"numpy : {args.numpy_steps * dt:.5f} s simulated in {twin_wall:.3f} s wall, "
           f"{numpy_rate / 1e6:.4f} M brush updates/s, real-time factor "
           f"{args.numpy_steps * dt / twin_wall:.5f}")
+    for threads, times in walls.items():
+        print(f"{threads} thread(s): real-time factor "
+              + ", ".join(f"{args.simulated / t:.3f}" for t in times)
+              + f" (median {args.simulated / statistics.median(times):.3f})")
+    load_after = os.getloadavg()
+    print(f"load average (1, 5, 15 min): before {' '.join(f'{x:.2f}' for x in load_before)}, "
+          f"after {' '.join(f'{x:.2f}' for x in load_after)}; {os.cpu_count()} cores; "
+          f"threaded run equal to the one-thread run to the bit: {same_bits}")
     print(f"RESULT rtf_one_tyre={rtf:.3f} brush_updates_per_s={numba_rate:.4g} "
           f"ns_per_brush_step={1e9 / numba_rate:.0f} "
-          f"speedup_vs_numpy={numba_rate / numpy_rate:.1f}")
+          f"speedup_vs_numpy={numba_rate / numpy_rate:.1f} "
+          f"rtf_one_tyre_all_cores={rtf_all:.3f} parallel_efficiency={efficiency:.2f} "
+          f"threads={args.threads}")
 
 
 if __name__ == "__main__":
