@@ -923,17 +923,44 @@ def layer_sum(pool, dt, totals):
     """
     record, used, deferred, slid = pool[4], pool[5], pool[6], pool[7]
     n_w, n_y = used.shape
-    sums = np.zeros(N_TOTALS)
+    # thirteen running sums in registers, one per total (an array of sums would go through
+    # memory on every addition)
+    s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
+    s7 = s8 = s9 = s10 = s11 = s12 = 0.0
     for column in range(n_w):
         for row in range(n_y):
             for stage in range(used[column, row]):
-                for field in range(N_TOTALS):
-                    sums[field] += record[column, row, stage, field]
+                s0 += record[column, row, stage, 0]
+                s1 += record[column, row, stage, 1]
+                s2 += record[column, row, stage, 2]
+                s3 += record[column, row, stage, 3]
+                s4 += record[column, row, stage, 4]
+                s5 += record[column, row, stage, 5]
+                s6 += record[column, row, stage, 6]
+                s7 += record[column, row, stage, 7]
+                s8 += record[column, row, stage, 8]
+                s9 += record[column, row, stage, 9]
+                s10 += record[column, row, stage, 10]
+                s11 += record[column, row, stage, 11]
+                s12 += record[column, row, stage, 12]
     for column in range(n_w):
         for row in range(n_y):
             if slid[column, row]:
-                for field in range(N_TOTALS):
-                    sums[field] += deferred[column, row, field]
+                s0 += deferred[column, row, 0]
+                s1 += deferred[column, row, 1]
+                s2 += deferred[column, row, 2]
+                s3 += deferred[column, row, 3]
+                s4 += deferred[column, row, 4]
+                s5 += deferred[column, row, 5]
+                s6 += deferred[column, row, 6]
+                s7 += deferred[column, row, 7]
+                s8 += deferred[column, row, 8]
+                s9 += deferred[column, row, 9]
+                s10 += deferred[column, row, 10]
+                s11 += deferred[column, row, 11]
+                s12 += deferred[column, row, 12]
+    sums = (s0, s1, s2, s3, s4, s5, s6, s7, s8, s9,
+            s10, s11, s12)
     for field in range(N_TOTALS):
         totals[field] = sums[field] / dt
     totals[TOTAL_EXIT_ENERGY] = sums[TOTAL_EXIT_ENERGY]
