@@ -20,6 +20,7 @@ import pytest
 from parrt import kernels
 from parrt.model import TyreModel
 from parrt.rig import RigCondition, simulate
+from parrt.simulate import HubHistory, simulate_history
 from parrt.stepper import run_threads, trailing_band
 from tests.parrt.test_kernel_twins import (
     FZ,
@@ -129,3 +130,20 @@ def test_a_reference_tyre_history_on_two_threads_is_the_one_thread_history(refer
     # the patch carried load and slid: a history worth comparing
     assert np.all(one.totals[-10:, kernels.TOTAL_SLIDING] > 0.0)
     assert one.totals[-1, kernels.TOTAL_FZ] > 0.5 * condition.fz
+
+
+def test_a_hub_history_on_two_threads_is_the_one_thread_history(reference_tyre):
+    """:func:`parrt.simulate.simulate_history` passes ``threads`` on: 6 ms of a history whose
+    slip angle, slip ratio, camber and load all change, forces tracked, the same bits."""
+    model = TyreModel(reference_tyre)
+    history = HubHistory(np.array([0.0, 6e-3]), np.array([20.0, 19.0]),
+                         np.radians([2.0, 4.0]), np.array([0.01, -0.03]),
+                         np.radians([0.0, 2.0]), np.array([4000.0, 5000.0]),
+                         fx=np.array([300.0, -900.0]), fy=np.array([-2000.0, -3500.0]))
+    one, state_one = simulate_history(model, history)
+    two, state_two = simulate_history(model, history, threads=2)
+    assert one.sizes["time"] == 3
+    for name in one.data_vars:
+        assert one[name].values.tobytes() == two[name].values.tobytes(), name
+    assert state_one.wear_mass.tobytes() == state_two.wear_mass.tobytes()
+    assert np.sum(state_one.wear_mass) > 0.0
