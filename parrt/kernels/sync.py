@@ -26,14 +26,19 @@ from numba.extending import intrinsic
 SPINS_BEFORE_YIELD = 200
 
 
-def _register_sched_yield() -> None:
+def _register_sched_yield() -> bool:
     # the kernels call the C library's sched_yield by name; the JIT (and a kernel loaded from
-    # numba's cache) resolves the name through this symbol
-    libc = ctypes.CDLL(None)
-    llvm.add_symbol("sched_yield", ctypes.cast(libc.sched_yield, ctypes.c_void_p).value)
+    # numba's cache) resolves the name through this symbol. Without one (no POSIX C library)
+    # a waiting thread only spins.
+    try:
+        address = ctypes.cast(ctypes.CDLL(None).sched_yield, ctypes.c_void_p).value
+    except (AttributeError, OSError, TypeError):
+        return False
+    llvm.add_symbol("sched_yield", address)
+    return True
 
 
-_register_sched_yield()
+HAVE_SCHED_YIELD = _register_sched_yield()
 
 
 def _item_pointer(context, builder, array_type, array, index, index_type):
@@ -78,6 +83,8 @@ def yield_processor(typingctx):
     sig = types.int32()
 
     def codegen(context, builder, signature, args):
+        if not HAVE_SCHED_YIELD:
+            return ir.Constant(ir.IntType(32), 0)
         function = cgutils.get_or_insert_function(
             builder.module, ir.FunctionType(ir.IntType(32), []), "sched_yield")
         return builder.call(function, [])
