@@ -566,8 +566,9 @@ def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, o
 @njit(cache=True, error_model="numpy")
 def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, motion, dt, laws,
                old, pool, part, band):
-    """:func:`layer_step` for the rows ``group, group + n_groups, ...`` only, their terms of
-    the totals recorded brush by brush in ``pool`` for :func:`layer_sum`.
+    """:func:`layer_step` for the rows of block ``group`` of ``n_groups`` only (rows
+    ``group n_y // n_groups`` up to ``(group + 1) n_y // n_groups``), their terms of the totals
+    recorded brush by brush in ``pool`` for :func:`layer_sum`.
 
     Within a step every brush reads only its own state and the neighbours' predicted
     deflections in ``old`` (written before the step), and writes only its own state and its
@@ -642,17 +643,21 @@ def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, mo
         for j in range(n_y):
             band_low = min(band_low, trail_edge[j] - member_travel)
             band_high = max(band_high, trail_edge[j] + band_width)
-    # the group takes the rows group, group + n_groups, ...: its own brushes and records
+    # the group takes a block of consecutive rows, its own brushes and records: a brush's
+    # state shares its cache line with the rows beside it, which another thread writing
+    # would take from this one's cache at every brush
+    row_low = (group * n_y) // n_groups
+    row_high = ((group + 1) * n_y) // n_groups
     n_slide = 0
     for w in range(n_w):
-        for j in range(group, n_y, n_groups):
-            used[w, j] = 0
-            slid[w, j] = 0
+        for j in range(row_low, row_high):
+            used[j, w] = 0
+            slid[j, w] = 0
         if part == 2 and not band_low < member_x[w] < band_high:
             continue
         i = theta_index[w]
         x_end = x_position[w]
-        for j in range(group, n_y, n_groups):
+        for j in range(row_low, row_high):
             if part != 0:
                 in_band = (trail_edge[j] - member_travel < member_x[w]
                            < trail_edge[j] + band_width)
@@ -668,7 +673,7 @@ def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, mo
             near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
                          or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
             n_sub = EDGE_SUBSTEPS if near_edge else 1
-            used[w, j] = n_sub
+            used[j, w] = n_sub
             h_sub = dt / n_sub
             k_around = k_around_row[j]
             k_across = k_across_row[j]
@@ -825,7 +830,8 @@ def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, mo
                 kinematics[i, j, UY] = u_y + h * rate_y
                 kinematics[i, j, VX] = end_vx
                 kinematics[i, j, VY] = end_vy
-                flags[i, j] = IN
+                if flags[i, j] != IN:
+                    flags[i, j] = IN
                 pass_energy[i, j] += power * h
                 dm = 0.0
                 if power > 0.0:
@@ -880,7 +886,8 @@ def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, mo
         kinematics[i, j, UY] = slide[group, S_UY, b] + h * rate_y
         kinematics[i, j, VX] = end_vx
         kinematics[i, j, VY] = end_vy
-        flags[i, j] = IN
+        if flags[i, j] != IN:
+            flags[i, j] = IN
         pass_energy[i, j] += power * h
         dm = 0.0
         if power > 0.0:
@@ -888,7 +895,7 @@ def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, mo
                                      area[j], width[j], speed, covered_row[j],
                                      pass_energy[i, j], rho, h)
         wear_mass[i, j] += dm
-        slid[w, j] = 1
+        slid[j, w] = 1
         deferred[w, j, TOTAL_FX] = force_x * h
         deferred[w, j, TOTAL_FY] = force_y * h
         deferred[w, j, TOTAL_MZ] = (x * force_y - y * force_x) * h
@@ -922,14 +929,14 @@ def layer_sum(pool, dt, totals):
         Out: the step's totals, as of :func:`brush_layer_step`.
     """
     record, used, deferred, slid = pool[4], pool[5], pool[6], pool[7]
-    n_w, n_y = used.shape
+    n_y, n_w = used.shape
     # thirteen running sums in registers, one per total (an array of sums would go through
     # memory on every addition)
     s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
     s7 = s8 = s9 = s10 = s11 = s12 = 0.0
     for column in range(n_w):
         for row in range(n_y):
-            for stage in range(used[column, row]):
+            for stage in range(used[row, column]):
                 s0 += record[column, row, stage, 0]
                 s1 += record[column, row, stage, 1]
                 s2 += record[column, row, stage, 2]
@@ -945,7 +952,7 @@ def layer_sum(pool, dt, totals):
                 s12 += record[column, row, stage, 12]
     for column in range(n_w):
         for row in range(n_y):
-            if slid[column, row]:
+            if slid[row, column]:
                 s0 += deferred[column, row, 0]
                 s1 += deferred[column, row, 1]
                 s2 += deferred[column, row, 2]
@@ -995,6 +1002,6 @@ def layer_pool(n_w, n_y, n_groups):
             np.empty((n_groups, SOLVE_WORK_FIELDS, capacity)),
             np.empty((n_groups, capacity), dtype=np.int64),
             np.empty((n_w, n_y, EDGE_SUBSTEPS, N_TOTALS)),
-            np.zeros((n_w, n_y), dtype=np.int64),
+            np.zeros((n_y, n_w), dtype=np.int64),
             np.empty((n_w, n_y, N_TOTALS)),
-            np.zeros((n_w, n_y), dtype=np.int8))
+            np.zeros((n_y, n_w), dtype=np.int8))

@@ -342,7 +342,7 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
 
     Each step thread 0 moves the belt, places the window and predicts the neighbours'
     deflections; at a :func:`~parrt.kernels.sync.barrier` every thread advances its group of
-    rows (:func:`~parrt.kernels.brush.layer_rows`, rows ``rank, rank + n_threads, ...``);
+    rows (:func:`~parrt.kernels.brush.layer_rows`, block ``rank`` of consecutive rows);
     at a second, thread 0 sums the totals in the one-thread order
     (:func:`~parrt.kernels.brush.layer_sum`) and steps the structure, the others already
     waiting for the next step. With the trailing band sub-stepped (``band_substeps`` > 1 and

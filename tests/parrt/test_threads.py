@@ -3,11 +3,11 @@
 Within a step each brush reads its own state and its neighbours' deflections predicted before
 the step, and writes only its own state; the threaded loop
 (:func:`parrt.kernels.advance_tyre_rank`, run by :func:`parrt.stepper.run_threads`) gives
-each thread every n-th row and sums the totals afterwards in the one-thread kernel's order.
-Floating-point addition is not associative, so any other order (per-thread partial sums, say)
-would differ in the last bits: the tests below ask for equal bits, not closeness, on every
-array the time loop writes, and the threaded loop against the numpy twin as the one-thread
-kernel is.
+each thread a block of consecutive rows and sums the totals afterwards in the one-thread
+kernel's order. Floating-point addition is not associative, so any other order (per-thread
+partial sums, say) would differ in the last bits: the tests below ask for equal bits, not
+closeness, on every array the time loop writes, and the threaded loop against the numpy twin
+as the one-thread kernel is.
 """
 
 from __future__ import annotations
@@ -97,8 +97,8 @@ def test_threads_give_the_one_thread_bits_and_match_the_twin(reference_tyre, fri
     model = small_model(reference_tyre, friction, wear, coupling)
     one = run_small(model, rigid, band_substeps, kernels.advance_tyre)
     context = f"{friction}/{wear}, rigid={rigid}, band sub-steps {band_substeps}"
-    # 1 thread (the threaded loop alone), 2 (one per core), 3 (uneven: rows 0 and 3, 1, 2;
-    # more threads than cores)
+    # 1 thread (the threaded loop alone), 2 (one per core), 3 (uneven blocks of the 4 rows:
+    # 0, 1, 2 and 3; more threads than cores)
     for threads in (1, 2, 3):
         shared = run_small(model, rigid, band_substeps, on_threads(threads))
         assert_same_bits(one, shared, f"{context}, {threads} threads")
