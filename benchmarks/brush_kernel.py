@@ -7,10 +7,12 @@ their share of it), the real-time factor (simulated seconds per wall second) and
 Then the same tyre with its brush layer on all cores (``threads`` of parrt.rig.simulate, one
 per core): one thread and all cores measured alternately ``--repeats`` times, each figure
 printed, the medians giving ``rtf_one_tyre`` and ``rtf_one_tyre_all_cores``, and
-``parallel_efficiency = rtf_all / (rtf_1 * cores)``; the load average before and after, as
-another process sharing the cores lowers the threaded figure most (its threads wait for
-each other twice a step). Wall times are noisy on a shared machine: compare kernel variants
-in one process, alternating. Run:
+``parallel_efficiency = rtf_all / (rtf_1 * cores)``; the load average before and after, and
+the cores each run was given (processor time of the process over wall time), as another
+process sharing the cores lowers the threaded figure most (its threads wait for each other
+twice a step; and where the kernel groups the processes of a session, as Linux's autogroup
+does, a busy other session leaves this one a single core whatever its threads). Wall times
+are noisy on a shared machine: compare kernel variants in one process, alternating. Run:
 
     python benchmarks/brush_kernel.py [--simulated 0.2] [--threads N] [--repeats 3]
 """
@@ -38,12 +40,15 @@ from parrt.rig import RigCondition, simulate, steady_state, time_step  # noqa: E
 from tests.reference.loop_numpy import advance_tyre as numpy_advance  # noqa: E402
 
 
-def measure(model, condition, duration, kernel=None, threads=1):
+def measure(model, condition, duration, kernel=None, threads=1, cpu=None):
     start = steady_state(model, condition).state
     kwargs = {"threads": threads} if kernel is None else {"kernel": kernel}
-    began = time.perf_counter()
+    began, began_cpu = time.perf_counter(), time.process_time()
     run = simulate(model, condition, duration, state=start, **kwargs)
     wall = time.perf_counter() - began
+    if cpu is not None:
+        # processor time of all the process's threads over wall time: the cores it was given
+        cpu.append((time.process_time() - began_cpu) / wall)
     updates = float(run.totals[:, TOTAL_CONTACT].sum())
     return run, wall, updates
 
@@ -65,11 +70,12 @@ def main() -> None:
     measure(model, condition, 20 * dt)  # compile (or load the cache)
     measure(model, condition, 20 * dt, threads=args.threads)
     walls = {1: [], args.threads: []}
+    cores = {1: [], args.threads: []}
     runs = {}
     for _ in range(args.repeats):
         for threads in walls:
             runs[threads], wall, updates = measure(model, condition, args.simulated,
-                                                   threads=threads)
+                                                   threads=threads, cpu=cores[threads])
             walls[threads].append(wall)
     run = runs[1]
     same_bits = (runs[1].totals.tobytes() == runs[args.threads].totals.tobytes()
@@ -94,7 +100,8 @@ def main() -> None:
     for threads, times in walls.items():
         print(f"{threads} thread(s): real-time factor "
               + ", ".join(f"{args.simulated / t:.3f}" for t in times)
-              + f" (median {args.simulated / statistics.median(times):.3f})")
+              + f" (median {args.simulated / statistics.median(times):.3f}); cores received "
+              + ", ".join(f"{c:.2f}" for c in cores[threads]))
     load_after = os.getloadavg()
     print(f"load average (1, 5, 15 min): before {' '.join(f'{x:.2f}' for x in load_before)}, "
           f"after {' '.join(f'{x:.2f}' for x in load_after)}; {os.cpu_count()} cores; "
@@ -103,7 +110,7 @@ def main() -> None:
           f"ns_per_brush_step={1e9 / numba_rate:.0f} "
           f"speedup_vs_numpy={numba_rate / numpy_rate:.1f} "
           f"rtf_one_tyre_all_cores={rtf_all:.3f} parallel_efficiency={efficiency:.2f} "
-          f"threads={args.threads}")
+          f"threads={args.threads} cores_received_all={statistics.median(cores[args.threads]):.2f}")
 
 
 if __name__ == "__main__":
