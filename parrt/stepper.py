@@ -302,6 +302,8 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
         values["land_ratio"], -footprint.x0, radius, vx, vy, spin,
         model.camber_yaw_rate(spin, tilt), rigid, state.displacement, state.velocity,
         state.acceleration, *matrices, totals, structure)
+    if threads < 1:
+        raise ValueError(f"threads must be at least 1, not {threads}")
     if threads > 1:
         if kernel is not kernels.advance_tyre:
             raise ValueError("threads > 1 runs the numba kernel only")

@@ -147,3 +147,12 @@ def test_a_hub_history_on_two_threads_is_the_one_thread_history(reference_tyre):
         assert one[name].values.tobytes() == two[name].values.tobytes(), name
     assert state_one.wear_mass.tobytes() == state_two.wear_mass.tobytes()
     assert np.sum(state_one.wear_mass) > 0.0
+
+
+def test_threads_below_one_or_with_the_twin_are_refused(reference_tyre):
+    model = TyreModel(reference_tyre)
+    condition = RigCondition(20.0, math.radians(3.0), 0.0, 0.0, 4500.0)
+    with pytest.raises(ValueError, match="at least 1"):
+        simulate(model, condition, 1e-3, threads=0)
+    with pytest.raises(ValueError, match="numba kernel"):
+        simulate(model, condition, 1e-3, threads=2, kernel=twin.advance_tyre)
