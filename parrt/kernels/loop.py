@@ -314,16 +314,20 @@ def threads_work(n_theta, n_y, window_half_length, rolling_radius, n_threads):
     Returns
     -------
     tuple
-        ``(sync, theta_index, x_position, old, motion, pool)``: the barrier's counters
-        (:func:`~parrt.kernels.sync.barrier`), the window, the neighbours' predicted
-        deflections, the step's ``(slip_x, slip_y, yaw_rate, rolling_speed, travel)`` and the
-        brush layer's records (:func:`~parrt.kernels.brush.layer_pool`).
+        ``(sync, theta_index, x_position, old, motion, pool, x_sub, old_rest, rest_pool)``:
+        the barrier's counters (:func:`~parrt.kernels.sync.barrier`), the window, the
+        neighbours' predicted deflections, the step's ``(slip_x, slip_y, yaw_rate,
+        rolling_speed, travel)`` and the brush layer's records
+        (:func:`~parrt.kernels.brush.layer_pool`); with the trailing band sub-stepped, the
+        window's positions at a sub-step's end, the deflections the rest of the patch sees and
+        its records (:func:`band_step`).
     """
     pitch_angle = 2.0 * np.pi / n_theta
     half_count = int(np.ceil(window_half_length / (rolling_radius * pitch_angle))) + 1
     n_w = 2 * half_count + 1
     return (np.zeros(2, dtype=np.int64), np.zeros(n_w, dtype=np.int64), np.zeros(n_w),
-            np.zeros((n_w, n_y, 2)), np.zeros(5), layer_pool(n_w, n_y, n_threads))
+            np.zeros((n_w, n_y, 2)), np.zeros(5), layer_pool(n_w, n_y, n_threads),
+            np.zeros(n_w), np.zeros((n_w, n_y, 2)), layer_pool(n_w, n_y, n_threads))
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
@@ -346,7 +350,8 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
     at a second, thread 0 sums the totals in the one-thread order
     (:func:`~parrt.kernels.brush.layer_sum`) and steps the structure, the others already
     waiting for the next step. With the trailing band sub-stepped (``band_substeps`` > 1 and
-    coupled brushes) thread 0 advances the whole layer alone. Runs without the GIL, from as
+    coupled brushes) the sequence is :func:`band_step`'s, each of its brush layers shared
+    the same way (two barriers a sub-step). Runs without the GIL, from as
     many Python threads (:func:`parrt.stepper.advance`).
 
     Parameters
@@ -370,14 +375,11 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
     damping_matrix, effective_inverse, totals_record, state_record
         As of :func:`advance_tyre`; written by thread 0.
     """
-    sync, theta_index, x_position, old, motion_box, pool = shared
+    sync, theta_index, x_position, old, motion_box, pool, x_sub, old_rest, rest_pool = shared
     n_theta = kinematics.shape[0]
-    n_y = kinematics.shape[1]
     pitch_angle = 2.0 * np.pi / n_theta
     half_count = int(np.ceil(window_half_length / (rolling_radius * pitch_angle))) + 1
     n_w = 2 * half_count + 1
-    old_rest = np.zeros((n_w, n_y, 2))
-    x_sub = np.zeros(n_w)
     x_mid = np.zeros(n_w)
     band_totals = np.zeros(N_TOTALS)
     totals = np.zeros(N_TOTALS)
@@ -391,9 +393,8 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
     brushes = (mass, stiffness, damping, area, width, coupling)
     laws = (friction_code, friction_params, friction_table, wear_code, wear_params, rho,
             land_ratio)
-    scratch = (old, old_rest, x_sub, x_mid, band_totals)
-    work = layer_work(n_w, n_y)
     band = (x_position, 0.0, 0.0)
+    sub_window = (theta_index, x_sub, y_position)
     for step in range(n_steps):
         if rank == 0:
             # as advance_tyre, statement for statement (the tests hold the two to the bit)
@@ -427,21 +428,57 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
             motion = (motion_box[0], motion_box[1], motion_box[2], motion_box[3],
                       motion_box[4])
             if banded:
-                band_step(state, window, footprint, edge_band, band_substeps, band_width,
-                          brushes, motion, dt, laws, scratch, totals, work)
+                # band_step's sequence, its brush layers shared among the threads
+                mid_step_neighbours(old_rest, kinematics, flags, theta_index, x_position,
+                                    y_position, motion[0], motion[1], motion[2], motion[3],
+                                    dt, trail_edge, x_mid)
+                for t in range(N_TOTALS):
+                    band_totals[t] = 0.0
             elif coupled:
                 mid_step_neighbours(old, kinematics, flags, theta_index, x_position,
                                     y_position, motion[0], motion[1], motion[2], motion[3],
                                     dt, trail_edge, x_mid)
         barrier(sync, n_threads)
-        if not banded:
-            motion = (motion_box[0], motion_box[1], motion_box[2], motion_box[3],
-                      motion_box[4])
+        motion = (motion_box[0], motion_box[1], motion_box[2], motion_box[3], motion_box[4])
+        if banded:
+            rolling_speed = motion[3]
+            member_travel = abs(rolling_speed) * dt
+            member = (x_position, member_travel, band_width)
+            h = dt / band_substeps
+            for sub in range(band_substeps):
+                if rank == 0:
+                    for w in range(n_w):
+                        x_sub[w] = x_position[w] + rolling_speed * h * (band_substeps - 1 - sub)
+                        x_mid[w] = x_sub[w] + 0.5 * rolling_speed * h
+                    neighbour_prediction(old, kinematics, flags, theta_index, x_mid,
+                                         y_position, motion[0], motion[1], motion[2], 0.5 * h,
+                                         (sub + 0.5) * h, x_position, trail_edge,
+                                         member_travel, band_width, True)
+                barrier(sync, n_threads)
+                layer_rows(rank, n_threads, state, sub_window, footprint, 0.0, brushes, motion,
+                           h, laws, old, pool, 2, member)
+                barrier(sync, n_threads)
+                if rank == 0:
+                    # the others go on to the sub-step's prediction or the rest of the patch,
+                    # which records into rest_pool: this pool is thread 0's until then
+                    layer_sum(pool, h, totals)
+                    for t in range(N_TOTALS):
+                        if t in (TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS):
+                            band_totals[t] += totals[t]
+                        else:
+                            band_totals[t] += totals[t] / band_substeps
+            layer_rows(rank, n_threads, state, window, footprint, edge_band, brushes, motion,
+                       dt, laws, old_rest, rest_pool, 1, member)
+        else:
             layer_rows(rank, n_threads, state, window, footprint, edge_band, brushes, motion,
                        dt, laws, old, pool, 0, band)
         barrier(sync, n_threads)
         if rank == 0:
-            if not banded:
+            if banded:
+                layer_sum(rest_pool, dt, totals)
+                for t in range(N_TOTALS):
+                    totals[t] += band_totals[t]
+            else:
                 layer_sum(pool, dt, totals)
             for t in range(N_TOTALS):
                 totals_record[step, t] = totals[t]
