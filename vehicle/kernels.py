@@ -32,7 +32,21 @@ from numba import njit
  VP_VLOW, VP_HRA) = range(46)
 VP_FZ0 = 46  # 4 static tyre loads
 VP_F0 = 50  # 4 static suspension forces
-N_VP = 54
+# effects beyond the nominal car (vehicle.effects): each is neutral at its packed default
+VP_LIFT_F, VP_LIFT_R = 54, 55  # downforce areas -C_L A of the front and rear axle [m2]
+VP_RR_SPEED = 56  # relative rise of the rolling resistance per unit speed [s/m]
+VP_TOE0 = 57  # 4 toe-in offsets of single wheels (misalignment) [rad]
+VP_STEER_COMP = 61  # road-wheel steer lost per newton of front lateral force [rad/N]
+VP_RELAX = 62  # factor on the table's relaxation lengths [-] (1: the table's)
+VP_GROWTH = 63  # rolling-radius growth per squared contact speed [s2/m2]
+# the road under the car, written each step by run_steps from its road table
+VP_GRADE, VP_BANK, VP_MU = 64, 65, 66  # grade [rad, uphill +], bank [rad, falls to the left +],
+# friction factor of the road against the table's [-]
+N_VP = 67
+
+# ---- road table: one row per path section (grade, bank, friction factor) -----------------
+R_GRADE, R_BANK, R_MU = range(3)
+N_ROAD = 3
 
 # ---- packed driver parameters (vehicle.driver.pack) ----------------------------------------
 (DP_PREVIEW_TIME, DP_PREVIEW_MIN, DP_HANDLING, DP_STEER_LAG, DP_SPEED_GAIN,
@@ -218,7 +232,7 @@ def wheel_kinematics(state, vp, i):
     camber = (vp[VP_CAMF] + vp[VP_CGF] * comp) if front else (vp[VP_CAMR] + vp[VP_CGR] * comp)
     toe = (vp[VP_TOEF] + vp[VP_TGF] * comp) if front else (vp[VP_TOER] + vp[VP_TGR] * comp)
     gamma = -side * camber + state[S_PHI]
-    delta = (state[S_DELTA] if front else 0.0) - side * toe
+    delta = (state[S_DELTA] if front else 0.0) - side * (toe + vp[VP_TOE0 + i])
     fz = vp[VP_FZ0 + i] - vp[VP_KT] * state[S_ZW + i] - vp[VP_CT] * state[S_ZWD + i]
     fz = max(fz, 0.0)
     vxw, vyw = _contact_velocity(state, x, y, delta)
@@ -242,15 +256,24 @@ def wheel_inputs(state, vp, hub):
 
 
 @njit(cache=True)
+def rolling_radius(vp, omega):
+    """Effective rolling radius [m] at spin ``omega`` [rad/s]: grown by ``VP_GROWTH`` times
+    the squared peripheral speed (centrifugal growth of the tread band)."""
+    speed = omega * vp[VP_RE]
+    return vp[VP_RE] * (1.0 + vp[VP_GROWTH] * speed * speed)
+
+
+@njit(cache=True)
 def _wheel_state(state, t_axle, t_brake, vp, sgz, sgy, sgx, i, wq):
     """Everything of wheel ``i`` in ``wq`` but its tyre forces: kinematics, the transient slip
     of the deflection states, drive and brake torque. Returns (kappa, alpha, fz, gamma)."""
     _, _, _, front = _wheel_geometry(vp, i)
     gamma, delta, fz, vxw, vyw = wheel_kinematics(state, vp, i)
     fz_c = min(max(fz, sgz[0]), sgz[sgz.shape[0] - 1])
-    sig_y = np.interp(fz_c, sgz, sgy[i])
-    sig_x = np.interp(fz_c, sgz, sgx[i])
-    xid_x = deflection_rate(state[S_XIX + i], vxw - state[S_OM + i] * vp[VP_RE], vxw, sig_x)
+    sig_y = np.interp(fz_c, sgz, sgy[i]) * vp[VP_RELAX]
+    sig_x = np.interp(fz_c, sgz, sgx[i]) * vp[VP_RELAX]
+    radius = rolling_radius(vp, state[S_OM + i])
+    xid_x = deflection_rate(state[S_XIX + i], vxw - state[S_OM + i] * radius, vxw, sig_x)
     xid_y = deflection_rate(state[S_XIY + i], vyw, vxw, sig_y)
     kappa, alpha = transient_slip(state[S_XIX + i], state[S_XIY + i], xid_x, xid_y, sig_x,
                                   sig_y, vxw, vp[VP_TAULOW], vp[VP_VLOW])
@@ -293,7 +316,17 @@ def vehicle_forces(state, t_axle, t_brake, vp, kg, ag, zg, cg, table, sgz, sgy, 
     """
     for i in range(4):
         kappa, alpha, fz, gamma = _wheel_state(state, t_axle, t_brake, vp, sgz, sgy, sgx, i, wq)
-        fx, fy, mz = lookup(kg, ag, zg, cg, table[i], kappa, alpha, fz, gamma)
+        mu = vp[VP_MU]
+        if mu == 1.0:
+            fx, fy, mz = lookup(kg, ag, zg, cg, table[i], kappa, alpha, fz, gamma)
+        else:
+            # similarity method: the curves stretched in slip by mu and scaled in force by mu,
+            # which keeps the slip stiffnesses and scales the peaks (Pacejka 2012, sec. 4.3.2)
+            fx, fy, mz = lookup(kg, ag, zg, cg, table[i], kappa / mu,
+                                np.arctan(np.tan(alpha) / mu), fz, gamma)
+            fx *= mu
+            fy *= mu
+            mz *= mu
         wq[i, W_FX] = fx
         wq[i, W_FY] = fy
         wq[i, W_MZ] = mz
@@ -350,10 +383,12 @@ def chassis_forces(state, vp, wq, acc):
     drag = 0.5 * vp[VP_RHO] * vp[VP_CDA] * state[S_U] * abs(state[S_U])
     ax = (sum_fx - drag) / vp[VP_M]
     ay = sum_fy / vp[VP_M]
+    # ax, ay: what an accelerometer reads (specific force); the road's grade and bank add
+    # gravity's component along it to the motion, which an accelerometer does not see
     acc[A_AX] = ax
     acc[A_AY] = ay
-    acc[A_UD] = ax + state[S_V] * state[S_R]
-    acc[A_VD] = ay - state[S_U] * state[S_R]
+    acc[A_UD] = ax - vp[VP_G] * np.sin(vp[VP_GRADE]) + state[S_V] * state[S_R]
+    acc[A_VD] = ay + vp[VP_G] * np.sin(vp[VP_BANK]) - state[S_U] * state[S_R]
     acc[A_RD] = sum_mz / vp[VP_IZZ]
     # suspension: springs, dampers, anti-roll bars, roll-centre (jacking) forces on the body
     heave = 0.0
@@ -392,6 +427,12 @@ def chassis_forces(state, vp, wq, acc):
             direct = -m_u * ay * vp[VP_RL] / y
             direct += (-1.0 if front else 1.0) * m_u_total * ax * vp[VP_RL] / (2.0 * wheelbase)
             acc[A_ZWDD + i] = (wq[i, W_FZ] - vp[VP_FZ0 + i] - fv - direct) / m_u
+    # downforce presses the body at the axles, carried by the springs to the tyres
+    dynamic_pressure = 0.5 * vp[VP_RHO] * state[S_U] * state[S_U]
+    down_front = dynamic_pressure * vp[VP_LIFT_F]
+    down_rear = dynamic_pressure * vp[VP_LIFT_R]
+    heave -= down_front + down_rear
+    pitch += vp[VP_A] * down_front - vp[VP_B] * down_rear
     h_arm = vp[VP_HS] - vp[VP_HRA]
     acc[A_ZDD] = heave / vp[VP_MS]
     acc[A_PDD] = (roll + vp[VP_HS] * sum_fyp + vp[VP_MS] * vp[VP_G] * h_arm * state[S_PHI]) \
@@ -418,7 +459,8 @@ def advance(state, wq, acc, vp, dt):
         state[S_ZWD + i] += dt * acc[A_ZWDD + i]
         inertia = (vp[VP_IWF] if front else vp[VP_IWR]) + dt * vp[VP_RL] * wq[i, W_DFXDOM]
         om = state[S_OM + i] + dt * (wq[i, W_TDRIVE] - wq[i, W_FX] * vp[VP_RL]) / inertia
-        resist = wq[i, W_TBRAKE] + vp[VP_FR] * wq[i, W_FZ] * vp[VP_RL]
+        resist = wq[i, W_TBRAKE] + vp[VP_FR] * (1.0 + vp[VP_RR_SPEED] * abs(wq[i, W_VXW])) \
+            * wq[i, W_FZ] * vp[VP_RL]
         stop = dt * resist / inertia
         if abs(om) <= stop:
             om = 0.0
@@ -437,7 +479,7 @@ def advance(state, wq, acc, vp, dt):
         state[S_ZW + i] += dt * state[S_ZWD + i]
         x, y, _, _ = _wheel_geometry(vp, i)
         vxw, vyw = _contact_velocity(state, x, y, wq[i, W_DELTA])
-        slip_x = vxw - state[S_OM + i] * vp[VP_RE]
+        slip_x = vxw - state[S_OM + i] * rolling_radius(vp, state[S_OM + i])
         state[S_XIX + i] = deflection_update(state[S_XIX + i], slip_x, vxw, wq[i, W_SIGX], dt)
         state[S_XIY + i] = deflection_update(state[S_XIY + i], vyw, vxw, wq[i, W_SIGY], dt)
 
@@ -588,7 +630,7 @@ def actuators(f_cmd, u, om_front, vp):
 
 @njit(cache=True)
 def simulate(state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sgx, ps, px, py, ph, pk, pv2,
-             pa, psec, ff_ay, ff_u, dt, t_max, hold_time, every, record):
+             pa, psec, road, ff_ay, ff_u, dt, t_max, hold_time, every, record):
     """Drive the car along the path until it has stopped at the end and held for ``hold_time``.
 
     ``state`` is advanced in place; every ``every`` steps a row of ``record``
@@ -606,8 +648,8 @@ def simulate(state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sgx, ps, px, py, ph
     loop = new_loop()
     n_steps = int(t_max / dt + 0.5)
     status, k = run_steps(0, n_steps + 1, state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sgx,
-                          ps, px, py, ph, pk, pv2, pa, psec, ff_ay, ff_u, dt, hold_time, every,
-                          record, False, np.zeros((4, 3)), np.zeros(4), loop, wq, acc,
+                          ps, px, py, ph, pk, pv2, pa, psec, road, ff_ay, ff_u, dt, hold_time,
+                          every, record, False, np.zeros((4, 3)), np.zeros(4), loop, wq, acc,
                           np.zeros((4, N_HUB)))
     if status == CONTINUE:
         status = TIMEOUT
@@ -624,7 +666,7 @@ def new_loop():
 
 @njit(cache=True)
 def run_steps(k_start, k_end, state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sgx, ps, px, py,
-              ph, pk, pv2, pa, psec, ff_ay, ff_u, dt, hold_time, every, record, external,
+              ph, pk, pv2, pa, psec, road, ff_ay, ff_u, dt, hold_time, every, record, external,
               tyre_forces, spin_slope, loop, wq, acc, hub):
     """Steps ``k_start`` to ``k_end - 1`` of a run, each: driver, actuators, forces, the recorded
     row, checks, advance. :func:`simulate` runs them all at once; an external tyre model runs
@@ -642,6 +684,10 @@ def run_steps(k_start, k_end, state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sg
         What the loop carries between steps (:func:`new_loop` at the start); updated.
     wq, acc : arrays
         Work arrays (4, N_WQ) and (N_ACC,); they hold the last step's quantities on return.
+
+    road : float64[n_sections, N_ROAD]
+        Grade, bank and friction factor of each path section (``R_*`` columns); the section
+        under the car is written into ``vp[VP_GRADE]``, ``vp[VP_BANK]``, ``vp[VP_MU]`` each step.
 
     Other parameters as :func:`simulate`.
 
@@ -664,6 +710,10 @@ def run_steps(k_start, k_end, state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sg
             state, ps, px, py, ph, pk, pv2, pa, ff_ay, ff_u, dp, vp, j)
         loop[L_S] = s
         loop[L_OFFSET] = offset
+        here = psec[j]
+        vp[VP_GRADE] = road[here, R_GRADE]
+        vp[VP_BANK] = road[here, R_BANK]
+        vp[VP_MU] = road[here, R_MU]
         if not hold and s >= s_end - 1.0 and abs(state[S_U]) < 0.05:
             hold = True
             t_stop = t
@@ -681,7 +731,7 @@ def run_steps(k_start, k_end, state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sg
         if k % every == 0 and rows < record.shape[0]:
             vt_here, at_here = speed_target(ps, pv2, pa, s)
             _record(record[rows], t, state, wq, acc, s, offset, e_psi, vt_here, at_here, psec,
-                    ps)
+                    ps, vp)
             rows += 1
         if not (np.isfinite(state[S_U]) and np.isfinite(state[S_R])
                 and np.isfinite(state[S_PHI]) and np.isfinite(acc[A_RD])
@@ -695,7 +745,10 @@ def run_steps(k_start, k_end, state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sg
             status = OK
             break
         advance(state, wq, acc, vp, dt)
-        state[S_DELTA] += dt / dp[DP_STEER_LAG] * (steer_des - state[S_DELTA])
+        # steer compliance: the front lateral force turns the road wheels back against the
+        # driver's steer (the recorded steer stays the driver's, see _record)
+        lost = vp[VP_STEER_COMP] * (wq[0, W_FY] + wq[1, W_FY])
+        state[S_DELTA] += dt / dp[DP_STEER_LAG] * (steer_des - lost - state[S_DELTA])
         state[S_FCMD] += dt / dp[DP_LONG_LAG] * (force_des - state[S_FCMD])
         if not saturated:
             state[S_IV] += dt * (vt - state[S_U])
@@ -711,7 +764,7 @@ def run_steps(k_start, k_end, state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sg
 
 
 @njit(cache=True)
-def _record(row, t, state, wq, acc, s, offset, e_psi, vt, at, psec, ps):
+def _record(row, t, state, wq, acc, s, offset, e_psi, vt, at, psec, ps, vp):
     row[C_T] = t
     row[C_X] = state[S_X]
     row[C_Y] = state[S_Y]
@@ -722,7 +775,8 @@ def _record(row, t, state, wq, acc, s, offset, e_psi, vt, at, psec, ps):
     row[C_AX] = acc[A_AX]
     row[C_AY] = acc[A_AY]
     row[C_R] = state[S_R]
-    row[C_STEER] = state[S_DELTA]
+    # the driver's steer: the road wheels' angle plus what the compliance takes back
+    row[C_STEER] = state[S_DELTA] + vp[VP_STEER_COMP] * (wq[0, W_FY] + wq[1, W_FY])
     row[C_ROLL] = state[S_PHI]
     row[C_PITCH] = state[S_TH]
     row[C_HEAVE] = state[S_Z]

@@ -280,4 +280,7 @@ def pack(vehicle: VehicleParameters) -> np.ndarray:
     m_u = np.array([v["unsprung_mass_front"]] * 2 + [v["unsprung_mass_rear"]] * 2)
     vp[vk.VP_FZ0:vk.VP_FZ0 + 4] = loads
     vp[vk.VP_F0:vk.VP_F0 + 4] = loads - m_u * v["gravity"]
+    # the effects of vehicle.effects start neutral (zero but for the two factors)
+    vp[vk.VP_RELAX] = 1.0
+    vp[vk.VP_MU] = 1.0
     return vp

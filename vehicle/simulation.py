@@ -7,7 +7,7 @@ what the run produced in a :class:`DriveRun`.
 from __future__ import annotations
 
 import time as _time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -16,6 +16,7 @@ import numpy as np
 from vehicle import kernels as vk
 from vehicle.capability import Limits, steady_steer
 from vehicle.driver import DriverParameters, SimulationSettings
+from vehicle.effects import AppliedEffect, packed
 from vehicle.feasibility import Finding, check, drivable_target
 from vehicle.parameters import VehicleParameters, pack
 from vehicle.path import SampledPath
@@ -155,12 +156,14 @@ def run(path: SampledPath, vehicle: VehicleParameters, tyre: TableTyre,
         driver: DriverParameters, settings: SimulationSettings, *,
         findings: list[Finding] | None = None,
         handling: tuple[np.ndarray, np.ndarray] | None = None,
-        wheel_tables: WheelTables | None = None) -> DriveRun:
+        wheel_tables: WheelTables | None = None,
+        effects: Sequence[AppliedEffect] = ()) -> DriveRun:
     """Drive ``path`` (with its drivable target already attached, see :func:`prepare`).
 
     ``wheel_tables`` gives each wheel a table of its own (e.g. its worn tyre's); the driver
     still anticipates the car on ``tyre`` (its ``handling`` curve), as a driver who learnt the
-    car on those tyres would.
+    car on those tyres would. ``effects`` switches on physics beyond the nominal car
+    (:mod:`vehicle.effects`); the driver does not anticipate them.
 
     Raises
     ------
@@ -174,9 +177,10 @@ def run(path: SampledPath, vehicle: VehicleParameters, tyre: TableTyre,
     dt = settings["time_step"]
     t_max, record = _time_limit_and_record(path, settings, dt, settings.every)
     start = _time.perf_counter()
+    vp, road = packed(pack(vehicle), len(path.labels), effects)
     status, n, t, s, offset, t_stop = vk.simulate(
-        state, pack(vehicle), driver.pack(), *_table_arrays(wheel_tables or tyre),
-        *_path_arrays(path),
+        state, vp, driver.pack(), *_table_arrays(wheel_tables or tyre),
+        *_path_arrays(path), road,
         handling[0], handling[1], dt, t_max, settings["hold_time"], settings.every, record)
     wall = _time.perf_counter() - start
     _raise_for_status(status, state, record[max(n - 1, 0)], t, s, offset, path, driver)
@@ -189,7 +193,8 @@ def run_external(path: SampledPath, vehicle: VehicleParameters, tyre: TableTyre,
                  tyres: ExternalTyres, *, time_step: float | None = None,
                  until: float | None = None, findings: list[Finding] | None = None,
                  handling: tuple[np.ndarray, np.ndarray] | None = None,
-                 progress: Callable[[float], None] | None = None) -> DriveRun:
+                 progress: Callable[[float], None] | None = None,
+                 effects: Sequence[AppliedEffect] = ()) -> DriveRun:
     """Drive ``path`` with the tyre forces of ``tyres``, computed beside the vehicle loop.
 
     The loop alternates one vehicle step (:func:`vehicle.kernels.run_steps`) and one step of
@@ -206,6 +211,9 @@ def run_external(path: SampledPath, vehicle: VehicleParameters, tyre: TableTyre,
         default: drive to the end, stop and hold.
     progress
         Called now and then with the share of the path covered.
+    effects
+        Physics beyond the nominal car (:mod:`vehicle.effects`); ``road_friction`` scales the
+        table's forces and so does not act on external tyres.
 
     Raises
     ------
@@ -221,8 +229,8 @@ def run_external(path: SampledPath, vehicle: VehicleParameters, tyre: TableTyre,
                          f"{settings['output_step']:g} s")
     state = initial_state(path, vehicle)
     t_max, record = _time_limit_and_record(path, settings, dt, every)
-    vp, dp = pack(vehicle), driver.pack()
-    table, arrays = _table_arrays(tyre), _path_arrays(path)
+    (vp, road), dp = packed(pack(vehicle), len(path.labels), effects), driver.pack()
+    table, arrays = _table_arrays(tyre), _path_arrays(path) + (road,)
     loop = vk.new_loop()
     wq = np.zeros((4, vk.N_WQ))
     acc = np.zeros(vk.N_ACC)

@@ -82,10 +82,15 @@ def wheel_kinematics(state, vp):
     toe = np.where(FRONT, vp[vk.VP_TOEF] + vp[vk.VP_TGF] * comp,
                    vp[vk.VP_TOER] + vp[vk.VP_TGR] * comp)
     gamma = -SIDE * camber + state[vk.S_PHI]
-    delta = np.where(FRONT, state[vk.S_DELTA], 0.0) - SIDE * toe
+    delta = np.where(FRONT, state[vk.S_DELTA], 0.0) - SIDE * (toe + vp[vk.VP_TOE0:vk.VP_TOE0 + 4])
     fz = np.maximum(vp[vk.VP_FZ0:vk.VP_FZ0 + 4] - vp[vk.VP_KT] * zw - vp[vk.VP_CT] * zwd, 0.0)
     vxw, vyw = contact_velocity(state, x, y, delta)
     return gamma, delta, fz, vxw, vyw
+
+
+def rolling_radius(vp, omega):
+    """Rolling radius grown with the square of the peripheral speed."""
+    return vp[vk.VP_RE] + vp[vk.VP_RE] * vp[vk.VP_GROWTH] * (omega * vp[vk.VP_RE]) ** 2
 
 
 def wheel_inputs(state, vp):
@@ -110,17 +115,20 @@ def vehicle_forces(state, t_axle, t_brake, vp, table, tyre_forces=None, spin_slo
     comp = zw - (state[vk.S_Z] + y * state[vk.S_PHI] - x * state[vk.S_TH])
     gamma, delta, fz, vxw, vyw = wheel_kinematics(state, vp)
     fz_c = np.clip(fz, sgz[0], sgz[-1])
-    sig_y = np.array([np.interp(fz_c[i], sgz, sgy[i]) for i in range(4)])
-    sig_x = np.array([np.interp(fz_c[i], sgz, sgx[i]) for i in range(4)])
+    sig_y = vp[vk.VP_RELAX] * np.array([np.interp(fz_c[i], sgz, sgy[i]) for i in range(4)])
+    sig_x = vp[vk.VP_RELAX] * np.array([np.interp(fz_c[i], sgz, sgx[i]) for i in range(4)])
     xix = state[vk.S_XIX:vk.S_XIX + 4]
     xiy = state[vk.S_XIY:vk.S_XIY + 4]
-    xid_x = -(vxw - state[vk.S_OM:vk.S_OM + 4] * vp[vk.VP_RE]) - np.abs(vxw) * xix / sig_x
+    omega = state[vk.S_OM:vk.S_OM + 4]
+    xid_x = -(vxw - omega * rolling_radius(vp, omega)) - np.abs(vxw) * xix / sig_x
     xid_y = -vyw - np.abs(vxw) * xiy / sig_y
     kappa, alpha = transient_slip(xix, xiy, xid_x, xid_y, sig_x, sig_y, vxw, vp[vk.VP_TAULOW],
                                   vp[vk.VP_VLOW])
     if tyre_forces is None:
-        f = np.stack([lookup(kg, ag, zg, cg, hermite[i], kappa[i:i + 1], alpha[i:i + 1],
-                             fz[i:i + 1], gamma[i:i + 1])[0] for i in range(4)])
+        mu = vp[vk.VP_MU]  # the road's friction: the curves stretched and scaled by mu
+        f = mu * np.stack([lookup(kg, ag, zg, cg, hermite[i], kappa[i:i + 1] / mu,
+                                  np.arctan(np.tan(alpha[i:i + 1]) / mu), fz[i:i + 1],
+                                  gamma[i:i + 1])[0] for i in range(4)])
         slope = np.zeros(4)
     else:
         f = np.asarray(tyre_forces, dtype=float)
@@ -143,8 +151,9 @@ def vehicle_forces(state, t_axle, t_brake, vp, table, tyre_forces=None, spin_slo
     ax = (fxb.sum() - drag) / vp[vk.VP_M]
     ay = fyb.sum() / vp[vk.VP_M]
     acc[vk.A_AX], acc[vk.A_AY] = ax, ay
-    acc[vk.A_UD] = ax + state[vk.S_V] * state[vk.S_R]
-    acc[vk.A_VD] = ay - state[vk.S_U] * state[vk.S_R]
+    # the motion feels gravity along a graded or banked road, the accelerometer does not
+    acc[vk.A_UD] = ax + state[vk.S_V] * state[vk.S_R] - vp[vk.VP_G] * np.sin(vp[vk.VP_GRADE])
+    acc[vk.A_VD] = ay - state[vk.S_U] * state[vk.S_R] + vp[vk.VP_G] * np.sin(vp[vk.VP_BANK])
     acc[vk.A_RD] = (mz + x * fyb - y * fxb).sum() / vp[vk.VP_IZZ]
     # suspension
     m_u = np.where(FRONT, vp[vk.VP_MUF], vp[vk.VP_MUR])
@@ -162,10 +171,14 @@ def vehicle_forces(state, t_axle, t_brake, vp, table, tyre_forces=None, spin_slo
     direct = -m_u * ay * vp[vk.VP_RL] / y + np.where(FRONT, -1.0, 1.0) * m_u.sum() * ax \
         * vp[vk.VP_RL] / (2.0 * wheelbase)
     acc[vk.A_ZWDD:vk.A_ZWDD + 4] = (fz - vp[vk.VP_FZ0:vk.VP_FZ0 + 4] - fv - direct) / m_u
-    acc[vk.A_ZDD] = fv.sum() / vp[vk.VP_MS]
+    # downforce on the body at the axle lines
+    lift = 0.5 * vp[vk.VP_RHO] * state[vk.S_U] ** 2 * np.array([vp[vk.VP_LIFT_F],
+                                                               vp[vk.VP_LIFT_R]])
+    acc[vk.A_ZDD] = (fv.sum() - lift.sum()) / vp[vk.VP_MS]
     acc[vk.A_PDD] = ((y * fv).sum() + vp[vk.VP_HS] * fyp.sum() + vp[vk.VP_MS] * vp[vk.VP_G]
                     * (vp[vk.VP_HS] - vp[vk.VP_HRA]) * state[vk.S_PHI]) / vp[vk.VP_IXX]
-    acc[vk.A_QDD] = (-(x * fv).sum() - vp[vk.VP_HS] * fxp.sum()) / vp[vk.VP_IYY]
+    acc[vk.A_QDD] = (-(x * fv).sum() + vp[vk.VP_A] * lift[0] - vp[vk.VP_B] * lift[1]
+                     - vp[vk.VP_HS] * fxp.sum()) / vp[vk.VP_IYY]
     return wq, acc
 
 
@@ -180,7 +193,8 @@ def advance(state, wq, acc, vp, dt):
     inertia = np.where(FRONT, vp[vk.VP_IWF], vp[vk.VP_IWR]) + dt * vp[vk.VP_RL] * wq[:, vk.W_DFXDOM]
     torque = wq[:, vk.W_TDRIVE] - wq[:, vk.W_FX] * vp[vk.VP_RL]
     om = s[vk.S_OM:vk.S_OM + 4] + dt * torque / inertia
-    stop = dt * (wq[:, vk.W_TBRAKE] + vp[vk.VP_FR] * wq[:, vk.W_FZ] * vp[vk.VP_RL]) / inertia
+    rolling = vp[vk.VP_FR] * (1.0 + vp[vk.VP_RR_SPEED] * np.abs(wq[:, vk.W_VXW]))
+    stop = dt * (wq[:, vk.W_TBRAKE] + rolling * wq[:, vk.W_FZ] * vp[vk.VP_RL]) / inertia
     s[vk.S_OM:vk.S_OM + 4] = np.where(np.abs(om) <= stop, 0.0, om - np.sign(om) * stop)
     psi = s[vk.S_PSI]
     s[vk.S_X] += dt * (s[vk.S_U] * np.cos(psi) - s[vk.S_V] * np.sin(psi))
@@ -192,7 +206,7 @@ def advance(state, wq, acc, vp, dt):
     s[vk.S_ZW:vk.S_ZW + 4] += dt * s[vk.S_ZWD:vk.S_ZWD + 4]
     x, y = geometry(vp)
     vxw, vyw = contact_velocity(s, x, y, wq[:, vk.W_DELTA])
-    slip_x = vxw - s[vk.S_OM:vk.S_OM + 4] * vp[vk.VP_RE]
+    slip_x = vxw - s[vk.S_OM:vk.S_OM + 4] * rolling_radius(vp, s[vk.S_OM:vk.S_OM + 4])
     s[vk.S_XIX:vk.S_XIX + 4] = (s[vk.S_XIX:vk.S_XIX + 4] - dt * slip_x) / (
         1.0 + dt * np.abs(vxw) / wq[:, vk.W_SIGX])
     s[vk.S_XIY:vk.S_XIY + 4] = (s[vk.S_XIY:vk.S_XIY + 4] - dt * vyw) / (

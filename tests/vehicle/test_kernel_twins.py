@@ -7,6 +7,7 @@ import pytest
 
 from tests.reference import vehicle_numpy as twin
 from vehicle import kernels as vk
+from vehicle.effects import neutral_road
 from vehicle.parameters import pack
 from vehicle.path import sample
 
@@ -67,12 +68,27 @@ def _twin_step(twin_state, path_arrays, handling, dp, vp, tyre, path, dt, *exter
     return twin_state
 
 
+def _with_effects(vp):
+    """Every effect slot away from neutral (vehicle.effects), the road's too."""
+    vp = vp.copy()
+    vp[vk.VP_LIFT_F], vp[vk.VP_LIFT_R] = 0.8, 1.3
+    vp[vk.VP_RR_SPEED] = 0.03
+    vp[vk.VP_TOE0:vk.VP_TOE0 + 4] = [0.004, -0.002, 0.0, 0.006]
+    vp[vk.VP_STEER_COMP] = 1e-5
+    vp[vk.VP_RELAX] = 1.7
+    vp[vk.VP_GROWTH] = 2e-5
+    vp[vk.VP_GRADE], vp[vk.VP_BANK], vp[vk.VP_MU] = 0.06, -0.04, 0.7
+    return vp
+
+
+@pytest.mark.parametrize("effects", [False, True])
 @pytest.mark.parametrize("speed", [0.0, 1.2, 25.0])
-def test_vehicle_step_twin(vehicle, tyre, speed):
+def test_vehicle_step_twin(vehicle, tyre, speed, effects):
     """Forces, accelerations and one step from random states, at rest, slow (low-speed
-    damping on) and fast; with drive and with brakes (a wheel at rest must stay there)."""
+    damping on) and fast; with drive and with brakes (a wheel at rest must stay there); on the
+    nominal car and with every effect of vehicle.effects switched on."""
     rng = np.random.default_rng(int(speed * 10) + 3)
-    vp = pack(vehicle)
+    vp = _with_effects(pack(vehicle)) if effects else pack(vehicle)
     for t_axle, t_brake in ((800.0, 0.0), (0.0, 6000.0)):
         state = _random_state(rng, speed)
         if speed == 0.0:
@@ -134,7 +150,8 @@ def test_simulation_loop_twin(vehicle, tyre, handling, driver):
     state[vk.S_Y] = 0.3
     twin_state = state.copy()
     record = np.zeros((201, vk.N_RECORD))
-    vk.simulate(state, vp, dp, *_table(tyre), *arrays, path.section, handling[0], handling[1],
+    vk.simulate(state, vp, dp, *_table(tyre), *arrays, path.section,
+                neutral_road(len(path.labels)), handling[0], handling[1],
                dt, 199 * dt, 1.0, 1, record)  # steps 0..199: 200 advances
     for _ in range(200):
         twin_state = _twin_step(twin_state, arrays, handling, dp, vp, tyre, path, dt)
@@ -196,7 +213,7 @@ def test_implicit_spin_is_the_explicit_step_on_a_stiffer_inertia(vehicle, tyre):
 
 def _loop_arrays(path):
     return (path.s, path.x, path.y, path.heading, path.curvature, path.target_v2,
-            path.target_a, path.section)
+            path.target_a, path.section, neutral_road(len(path.labels)))
 
 
 def test_stepwise_table_run_is_the_whole_run(vehicle, tyre, handling, driver):

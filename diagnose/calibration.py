@@ -1,0 +1,128 @@
+"""Calibration of the nominal car to a recording, before any hypothesis is tried.
+
+A real car is never its nominal file: its load, its drag, its tyres' grip differ by some per
+cent. Those few uncertain parameters are fitted first, as factors on the nominal values, so that
+what stays in the residual is structure the nominal model cannot absorb. The sensors' own
+errors (accelerometer and gyro offsets, a logger delay) are profiled out of every comparison.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from diagnose.replay import Car, scaled_tyre
+from parrt.parameters import Parameter
+
+_SRC = "calibration factor on the nominal vehicle file (docs/diagnose.md)"
+
+#: The factors calibrated on every recording, each on one nominal value.
+CALIBRATED: tuple[Parameter, ...] = (
+    Parameter("mass", "1", 0.7, 1.3, "factor on the vehicle mass (load, fuel, passengers)",
+              _SRC),
+    Parameter("drag_area", "1", 0.5, 1.5, "factor on the drag area C_D A", _SRC),
+    Parameter("rolling_resistance", "1", 0.5, 1.5, "factor on the rolling resistance "
+              "coefficient", _SRC),
+    Parameter("tyre_lateral", "1", 0.7, 1.3, "factor on the table's lateral force and aligning "
+              "moment (compound, pressure, temperature)", _SRC),
+    Parameter("cg_to_front_axle", "1", 0.85, 1.15, "factor on the distance from the centre of "
+              "gravity to the front axle (load distribution)", _SRC),
+)
+
+#: Channels whose constant offset is a sensor's, not the car's (profiled out): the
+#: accelerometers (offset, mounting tilt). The gyro's offset is not: a steady yaw-rate offset
+#: is what a misaligned wheel gives, and a gyro's is small against it.
+OFFSET_CHANNELS = ("ax", "ay")
+#: Largest logger delay looked for [s].
+MAX_DELAY = 0.06
+
+
+def apply(car: Car, factors: Mapping[str, float]) -> Car:
+    """The car with calibration ``factors`` (names of :data:`CALIBRATED`) applied."""
+    v = car.vehicle
+    changes = {name: v[name] * float(factors[name])
+               for name in ("mass", "drag_area", "rolling_resistance", "cg_to_front_axle")
+               if name in factors}
+    vehicle = v.replace(**changes) if changes else v
+    tyre = scaled_tyre(car.tyre, float(factors.get("tyre_lateral", 1.0)))
+    return replace(car, vehicle=vehicle, tyre=tyre)
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """Fitted calibration factors with their standard errors, and the fit's cost.
+
+    Attributes
+    ----------
+    factors : dict
+        Name → factor.
+    errors : dict
+        Name → standard error (from the Jacobian at the optimum; NaN where singular).
+    cost : float
+        Sum of squared normalised residuals at the optimum.
+    evaluations : int
+        Replays the fit took.
+    """
+
+    factors: dict
+    errors: dict
+    cost: float
+    evaluations: int
+
+
+def fit_factors(residual: Callable[[np.ndarray], np.ndarray], names: Sequence[str],
+                lower: np.ndarray, upper: np.ndarray, start: np.ndarray, *,
+                step: float = 0.02, max_evaluations: int = 40
+                ) -> tuple[np.ndarray, np.ndarray, float, int]:
+    """Least squares of ``residual(x)`` in box bounds, with standard errors.
+
+    Returns
+    -------
+    (x, errors, cost, evaluations)
+        Optimum, standard errors from ``(J^T J)^-1 s^2`` (s^2 the residual variance per
+        degree of freedom), sum of squares and the number of residual evaluations.
+    """
+    count = [0]
+
+    def counted(x: np.ndarray) -> np.ndarray:
+        count[0] += 1
+        return residual(x)
+
+    result = least_squares(counted, start, bounds=(lower, upper), diff_step=step,
+                           x_scale="jac", max_nfev=max_evaluations, method="trf")
+    jac = result.jac
+    dof = max(result.fun.size - len(names), 1)
+    s2 = float(result.fun @ result.fun) / dof
+    try:
+        cov = np.linalg.inv(jac.T @ jac) * s2
+        errors = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    except np.linalg.LinAlgError:
+        errors = np.full(len(names), np.nan)
+    return result.x, errors, float(result.fun @ result.fun), count[0]
+
+
+def calibrate(residual_of: Callable[[Car], np.ndarray], car: Car, *,
+              max_evaluations: int = 30) -> Calibration:
+    """Fit the factors of :data:`CALIBRATED` to make ``residual_of(car)`` small.
+
+    Parameters
+    ----------
+    residual_of
+        The normalised residual vector of a car (a replay on the training samples).
+    car
+        The nominal car.
+    """
+    names = [p.name for p in CALIBRATED]
+    lower = np.array([p.lower for p in CALIBRATED])
+    upper = np.array([p.upper for p in CALIBRATED])
+
+    def residual(x: np.ndarray) -> np.ndarray:
+        return residual_of(apply(car, dict(zip(names, x, strict=True))))
+
+    x, errors, cost, n = fit_factors(residual, names, lower, upper, np.ones(len(names)),
+                                     max_evaluations=max_evaluations)
+    return Calibration(dict(zip(names, map(float, x), strict=True)),
+                       dict(zip(names, map(float, errors), strict=True)), cost, n)

@@ -1,0 +1,322 @@
+"""The diagnosis of a recording: calibrate, locate the mismatch, try every hypothesis, decide.
+
+1. Replay the recording on the nominal car (:mod:`diagnose.replay`) and calibrate its uncertain
+   parameters (:mod:`diagnose.calibration`).
+2. Residuals per series, normalised by the recording's own noise; a series mismatches where
+   its held-out residual stands above the noise by more than :data:`MISMATCH` (the replay's
+   own floor, the scale a correct model reaches on noisy data).
+3. Every effect of the catalogue (:mod:`vehicle.effects`) is fitted on the fitting blocks and
+   judged on the held-out blocks; pairs of the best when no single one explains enough.
+4. A verdict in words: the effect that explains the mismatch, with its fitted values and
+   where it shows; or "not explained by the catalogue" with what the residual correlates
+   with (:mod:`diagnose.features`); or "consistent with the model".
+"""
+
+from __future__ import annotations
+
+import time as time_module
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from diagnose import compare
+from diagnose.calibration import CALIBRATED, Calibration, apply, calibrate
+from diagnose.features import Term, sparse_terms
+from diagnose.hypotheses import Evaluator, Fit, candidates, fit_candidate, heldout_energy
+from diagnose.recording import Recording
+from diagnose.replay import Car, ReplayPath, comparable, replay_path
+from vehicle.effects import EFFECTS, AppliedEffect
+
+#: A series mismatches when its held-out mean squared normalised residual exceeds this.
+MISMATCH = 4.0
+#: A hypothesis explains the mismatch when it cuts the held-out error by at least this share.
+EXPLAINS = 0.3
+#: A pair must do better than its best member by this share of the error to be preferred.
+PAIR_GAIN = 0.1
+#: Penalty on the held-out error reduction per fitted parameter (prefers the simpler).
+PER_PARAMETER = 0.02
+#: Inputs of an inputs-mode replay, equal by construction, not compared.
+INPUTS = ("steer",)
+
+
+@dataclass
+class Location:
+    """A section where the mismatch shows (and, with a verdict, where the effect explains it).
+
+    Attributes
+    ----------
+    label, kind : str
+        Section label (S1, ...) and kind (straight, left turn, right turn).
+    s0, s1 : float
+        Extent along the path [m].
+    t0, t1 : float
+        Time span in the recording [s].
+    series : list of str
+        Series that stand out there.
+    share : float
+        Share of the explained (or, without a verdict, of the whole) mismatch found there.
+    p_value : float
+        Chance of so large a residual from noise alone, smallest over its series.
+    """
+
+    label: str
+    kind: str
+    s0: float
+    s1: float
+    t0: float
+    t1: float
+    series: list
+    share: float
+    p_value: float
+
+
+@dataclass
+class Diagnosis:
+    """What :func:`diagnose` found (fields as ``diagnosis.json``)."""
+
+    verdict: str
+    mechanism: str | None
+    outcome: str
+    locations: list
+    parameters: dict
+    heldout_error_before: float
+    heldout_error_after: float
+    calibration: Calibration
+    ranking: list
+    features: list
+    mismatching: list
+    regions: dict
+    evaluations: int
+    wall_time: float
+    replay: ReplayPath = field(repr=False)
+    comparison: compare.Comparison = field(repr=False)
+    baseline: compare.Residual = field(repr=False)
+    best: Fit | None = field(repr=False)
+    simulated_before: np.ndarray = field(repr=False)
+    simulated_after: np.ndarray = field(repr=False)
+
+
+def _error(energy: np.ndarray, keys: Sequence[int]) -> float:
+    """RMS normalised residual over series ``keys`` [noise units]."""
+    if not len(keys):
+        return float(np.sqrt(np.nanmean(energy)))
+    return float(np.sqrt(np.nanmean(energy[list(keys)])))
+
+
+def _reduction(before: float, after: float) -> float:
+    return 1.0 - after / before if before > 0 else 0.0
+
+
+def _simulated(ev: Evaluator, res: compare.Residual) -> np.ndarray:
+    """The simulated series a residual came from (recorded + residual x noise, offsets in)."""
+    comp = ev.comparison
+    return comp.recorded + res.values * comp.noise
+
+
+def _locations(comp: compare.Comparison, replay: ReplayPath, before: compare.Residual,
+               after: compare.Residual | None, keys: Sequence[int]) -> list[Location]:
+    """Sections that hold the explained mismatch (``after`` given) or the mismatch itself."""
+    scores = compare.section_scores(comp, before, replay.sections)
+    keys = list(keys) or list(range(len(comp.keys)))
+    gain = []
+    after_scores = compare.section_scores(comp, after, replay.sections) if after else None
+    for k, sc in enumerate(scores):
+        n = int((comp.use & (comp.section == k)).sum())
+        e0 = np.nan_to_num(sc.energy[keys])
+        e1 = np.nan_to_num(after_scores[k].energy[keys]) if after_scores else np.ones_like(e0)
+        gain.append(float(np.sum(np.maximum(e0 - e1, 0.0))) * n)
+    total = sum(gain)
+    out = []
+    if total <= 0.0:
+        return out
+    for k, sc in enumerate(scores):
+        share = gain[k] / total
+        p = float(np.nanmin(sc.p_value[keys])) if len(keys) else 1.0
+        if share >= 0.15 and p < 1e-3:
+            inside = comp.use & (comp.section == k)
+            t = comp.time[inside] if inside.any() else np.array([np.nan])
+            series = [comp.keys[j] for j in keys if sc.energy[j] > MISMATCH and sc.p_value[j] < 1e-3]
+            out.append(Location(sc.label, sc.kind, sc.s0, sc.s1, float(t[0]), float(t[-1]),
+                                series, round(share, 3), p))
+    return out
+
+
+def _regions(comp: compare.Comparison, res: compare.Residual, keys: Sequence[int],
+             rec_series: dict) -> dict:
+    """Mean squared residual of the mismatching series by operating region (speed, lateral
+    and longitudinal acceleration), on the compared samples."""
+    out: dict = {}
+    keys = list(keys) or list(range(len(comp.keys)))
+    energy = np.nanmean(res.values[:, keys] ** 2, axis=1)
+    for name, values, edges in (
+            ("speed [m/s]", rec_series.get("vx"), (0, 10, 20, 30, 45, 70, 120)),
+            ("|ay| [m/s2]", rec_series.get("ay"), (0, 1, 2, 4, 6, 9, 60)),
+            ("ax [m/s2]", rec_series.get("ax"), (-60, -3, -1, -0.3, 0.3, 1, 3, 60))):
+        if values is None:
+            continue
+        v = np.abs(values) if name.startswith("|") else values
+        bins = []
+        for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+            inside = comp.use & (v >= lo) & (v < hi)
+            if inside.sum() >= 20:
+                bins.append({"from": lo, "to": hi, "samples": int(inside.sum()),
+                             "mean_square": round(float(np.nanmean(energy[inside])), 3)})
+        out[name] = bins
+    return out
+
+
+def _series(comp: compare.Comparison) -> dict:
+    return {k: comp.recorded[:, j] for j, k in enumerate(comp.keys)}
+
+
+def _describe(fit: Fit) -> dict:
+    out = {}
+    for applied in fit.applied:
+        effect = EFFECTS.get(applied.name)
+        for name, value in applied.values.items():
+            key = f"{applied.name}.{name}"
+            if applied.sections:
+                key += "[" + ",".join(map(str, applied.sections)) + "]"
+            out[key] = {"value": value, "error": fit.errors.get(key, float("nan")),
+                        "unit": effect.parameter(name).unit,
+                        "sections": [f"S{s + 1}" for s in applied.sections],
+                        "wheel": applied.option or None}
+    return out
+
+
+def _verdict_text(fit: Fit, locations: list[Location], before: float, after: float) -> str:
+    parts = []
+    for applied in fit.applied:
+        effect = EFFECTS.get(applied.name)
+        parts.append(f"{applied.name.replace('_', ' ')} ({applied.describe()}): "
+                     f"{effect.physics}")
+    where = ", ".join(f"{loc.label} ({loc.kind}, {loc.s0:.0f}-{loc.s1:.0f} m, "
+                      f"t = {loc.t0:.1f}-{loc.t1:.1f} s)" for loc in locations) or \
+        "throughout the recording"
+    left_out = " and ".join(parts)
+    return (f"Left out of the model: {left_out} It shows in {where}. With it the held-out "
+            f"error falls from {before:.2f} to {after:.2f} (in noise units).")
+
+
+def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
+             progress: Callable[[str, int, int], None] | None = None,
+             calibrate_first: bool = True) -> Diagnosis:
+    """Diagnose a recording against a car (see the module docstring).
+
+    Parameters
+    ----------
+    rec
+        The recording (time, speed, and positions or yaw; steer to replay the inputs).
+    car
+        The nominal car.
+    effects
+        Effect names to try (default: the whole catalogue but ``none``).
+    progress
+        ``progress(stage, done, total)`` as hypotheses are fitted.
+    calibrate_first
+        Fit the calibration factors first (off: judge the nominal car as it is).
+    """
+    start = time_module.perf_counter()
+    replay = replay_path(rec)
+    channels = [c for c in comparable(rec)
+                if not (replay.mode == "inputs" and c in INPUTS)]
+    comp = compare.prepare(rec, replay, channels)
+    ev = Evaluator(replay, comp, car)
+    if calibrate_first:
+        cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car)
+    else:
+        cal = Calibration({p.name: 1.0 for p in CALIBRATED},
+                          {p.name: 0.0 for p in CALIBRATED}, float("nan"), 0)
+    ev.car = apply(car, cal.factors)
+    baseline = ev.residual()
+    if baseline is None:
+        raise RuntimeError("the calibrated car cannot replay the recording")
+    energy0 = heldout_energy(comp, baseline)
+    mismatching = [j for j in range(len(comp.keys)) if energy0[j] > MISMATCH]
+    before = _error(energy0, mismatching)
+    names = list(effects) if effects is not None else [n for n in EFFECTS.names()
+                                                        if n != "none"]
+    fits: list[Fit] = []
+    if mismatching:
+        cands = [c for n in names for c in candidates(ev, baseline, EFFECTS.get(n))]
+        for i, cand in enumerate(cands):
+            if progress:
+                progress("hypotheses", i, len(cands))
+            fits.append(fit_candidate(ev, cand))
+        if progress:
+            progress("hypotheses", len(cands), len(cands))
+
+    def score(fit: Fit) -> float:
+        return _reduction(before, _error(fit.heldout, mismatching)) \
+            - PER_PARAMETER * fit.n_parameters
+
+    fits.sort(key=score, reverse=True)
+    best = fits[0] if fits else None
+    chosen = None
+    if best is not None and score(best) >= EXPLAINS:
+        chosen = best
+    elif best is not None:
+        # no single effect explains enough: pairs of the best distinct effects
+        tops, seen = [], set()
+        for f in fits:
+            effect_name = f.applied[0].name
+            if effect_name not in seen:
+                seen.add(effect_name)
+                tops.append(f)
+            if len(tops) == 3:
+                break
+        from diagnose.hypotheses import Candidate
+
+        for a in range(len(tops)):
+            for b in range(a + 1, len(tops)):
+                templates = tuple(AppliedEffect(x.name, {}, x.sections, x.option)
+                                  for x in (*tops[a].applied, *tops[b].applied))
+                pair = fit_candidate(ev, Candidate(f"{tops[a].name}+{tops[b].name}",
+                                                   templates))
+                fits.append(pair)
+                if score(pair) >= EXPLAINS and score(pair) >= score(best) + PAIR_GAIN:
+                    if chosen is None or score(pair) > score(chosen):
+                        chosen = pair
+        fits.sort(key=score, reverse=True)
+    ranking = [{"hypothesis": f.name, "heldout_error": round(_error(f.heldout, mismatching), 4),
+                "reduction": round(_reduction(before, _error(f.heldout, mismatching)), 4),
+                "parameters": f.n_parameters} for f in fits]
+    features: list[Term] = []
+    if chosen is not None:
+        after = _error(chosen.heldout, mismatching)
+        locations = _locations(comp, replay, baseline, chosen.residual, mismatching)
+        verdict = _verdict_text(chosen, locations, before, after)
+        mechanism = "+".join(dict.fromkeys(a.name for a in chosen.applied))
+        outcome = "explained"
+        parameters = _describe(chosen)
+        sim_after = _simulated(ev, chosen.residual)
+    else:
+        after = before
+        locations = _locations(comp, replay, baseline, None, mismatching) if mismatching \
+            else []
+        mechanism = None
+        parameters = {}
+        sim_after = _simulated(ev, baseline)
+        if mismatching:
+            outcome = "unexplained"
+            features = sparse_terms(comp, baseline, mismatching)
+            best_text = (f" The closest hypothesis, {fits[0].name}, cuts the held-out error "
+                         f"by only {ranking[0]['reduction']:.0%}.") if fits else ""
+            lead = "; ".join(f"{t.series} ~ {t.feature} ({t.share:.0%} of its variance)"
+                             for t in features[:4]) or "no candidate feature"
+            verdict = ("Not explained by the catalogue: "
+                       + ", ".join(comp.keys[j] for j in mismatching)
+                       + " stand above the noise after calibration, and no effect or pair "
+                       f"explains it.{best_text} The residual correlates with: {lead}.")
+        else:
+            outcome = "consistent"
+            verdict = ("Consistent with the model: after calibration no recorded channel "
+                       f"stands above the noise by more than a factor {MISMATCH:g} in mean "
+                       "square on the held-out data.")
+    return Diagnosis(
+        verdict, mechanism, outcome, locations, parameters, before, after, cal, ranking,
+        [t.as_dict() for t in features], [comp.keys[j] for j in mismatching],
+        _regions(comp, baseline, mismatching, _series(comp)), ev.evaluations,
+        time_module.perf_counter() - start, replay, comp, baseline, chosen,
+        _simulated(ev, baseline), sim_after)
