@@ -15,7 +15,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from diagnose.replay import Car, scaled_tyre
-from parrt.parameters import Parameter
+from toolbox.parameter import Parameter
 
 _SRC = "calibration factor on the nominal vehicle file (docs/diagnose.md)"
 
@@ -33,9 +33,12 @@ CALIBRATED: tuple[Parameter, ...] = (
 )
 
 #: Channels whose constant offset is a sensor's, not the car's (profiled out): the
-#: accelerometers (offset, mounting tilt). The gyro's offset is not: a steady yaw-rate offset
-#: is what a misaligned wheel gives, and a gyro's is small against it.
-OFFSET_CHANNELS = ("ax", "ay")
+#: accelerometers (offset, mounting tilt) and the gyro. A misaligned wheel's steady yaw is then
+#: told from a gyro offset by how it grows with speed.
+OFFSET_CHANNELS = ("ax", "ay", "yaw_rate")
+#: Scale of the robust calibration loss, in noise units per sample scaled like
+#: :meth:`diagnose.hypotheses.Evaluator.train_vector` (residuals beyond it count linearly).
+ROBUST_SCALE = 0.05
 #: Largest logger delay looked for [s].
 MAX_DELAY = 0.06
 
@@ -75,8 +78,8 @@ class Calibration:
 
 def fit_factors(residual: Callable[[np.ndarray], np.ndarray], names: Sequence[str],
                 lower: np.ndarray, upper: np.ndarray, start: np.ndarray, *,
-                step: float = 0.02, max_evaluations: int = 40
-                ) -> tuple[np.ndarray, np.ndarray, float, int]:
+                step: float = 0.02, max_evaluations: int = 40, loss: str = "linear",
+                f_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray, float, int]:
     """Least squares of ``residual(x)`` in box bounds, with standard errors.
 
     Returns
@@ -92,7 +95,8 @@ def fit_factors(residual: Callable[[np.ndarray], np.ndarray], names: Sequence[st
         return residual(x)
 
     result = least_squares(counted, start, bounds=(lower, upper), diff_step=step,
-                           x_scale="jac", max_nfev=max_evaluations, method="trf")
+                           x_scale="jac", max_nfev=max_evaluations, method="trf", loss=loss,
+                           f_scale=f_scale)
     jac = result.jac
     dof = max(result.fun.size - len(names), 1)
     s2 = float(result.fun @ result.fun) / dof
@@ -105,7 +109,7 @@ def fit_factors(residual: Callable[[np.ndarray], np.ndarray], names: Sequence[st
 
 
 def calibrate(residual_of: Callable[[Car], np.ndarray], car: Car, *,
-              max_evaluations: int = 30) -> Calibration:
+              max_evaluations: int = 20) -> Calibration:
     """Fit the factors of :data:`CALIBRATED` to make ``residual_of(car)`` small.
 
     Parameters
@@ -122,7 +126,10 @@ def calibrate(residual_of: Callable[[Car], np.ndarray], car: Car, *,
     def residual(x: np.ndarray) -> np.ndarray:
         return residual_of(apply(car, dict(zip(names, x, strict=True))))
 
+    # a robust loss: an effect the model lacks, strong in one place, must not pull the
+    # calibration of the whole car (it is to be found afterwards, not absorbed)
     x, errors, cost, n = fit_factors(residual, names, lower, upper, np.ones(len(names)),
-                                     max_evaluations=max_evaluations)
+                                     max_evaluations=max_evaluations, loss="soft_l1",
+                                     f_scale=ROBUST_SCALE)
     return Calibration(dict(zip(names, map(float, x), strict=True)),
                        dict(zip(names, map(float, errors), strict=True)), cost, n)

@@ -12,7 +12,7 @@ the third held out for judging, so that a hypothesis is judged on data its fit d
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.stats import chi2
@@ -21,6 +21,7 @@ from diagnose.calibration import MAX_DELAY, OFFSET_CHANNELS
 from diagnose.channels import WHEELS
 from diagnose.recording import Recording
 from diagnose.replay import ReplayPath, comparable, recorded_channels
+from vehicle.parameters import VehicleParameters
 
 #: Length of one fitting or held-out block along the path [m].
 BLOCK = 40.0
@@ -82,18 +83,20 @@ class Comparison:
     train: np.ndarray
     test: np.ndarray
     section: np.ndarray
+    inputs_mode: bool = False
 
     def column(self, key: str) -> int:
         """Index of series ``key``."""
         return self.keys.index(key)
 
 
-def prepare(rec: Recording, replay: ReplayPath,
-            channels: Sequence[str] | None = None) -> Comparison:
-    """The recorded series of ``channels`` (default: every comparable one) on the replay."""
+def prepare(rec: Recording, replay: ReplayPath, channels: Sequence[str] | None = None,
+            vehicle: VehicleParameters | None = None) -> Comparison:
+    """The recorded series of ``channels`` (default: every comparable one) on the replay;
+    ``vehicle`` gives the pedal map of ``pedal_force``."""
     channels = list(channels or comparable(rec))
     got = {name: values[replay.first:replay.last]
-           for name, values in recorded_channels(rec, channels).items()}
+           for name, values in recorded_channels(rec, channels, vehicle).items()}
     keys, columns = [], []
     for name in channels:
         values = got[name]
@@ -115,7 +118,8 @@ def prepare(rec: Recording, replay: ReplayPath,
     test = use & (block % HOLD_OUT_EVERY == HOLD_OUT_EVERY - 1)
     train = use & ~test
     return Comparison(keys, channels, recorded, replay.time, replay.sample_s, noise, use,
-                      train, test, replay.section_of(replay.sample_s))
+                      train, test, replay.section_of(replay.sample_s),
+                      replay.mode == "inputs")
 
 
 def simulated_matrix(comp: Comparison, simulated: Mapping[str, np.ndarray]) -> np.ndarray:
@@ -194,12 +198,24 @@ def _shifted(comp: Comparison, delay: float) -> np.ndarray:
     return out
 
 
+def with_replay_noise(comp: Comparison, simulated: np.ndarray) -> Comparison:
+    """The comparison with each series' noise raised to the white noise of its residual
+    against ``simulated`` (a replay on noisy inputs carries their noise into what it
+    computes, which the recording's own noise does not count)."""
+    diff = simulated - comp.recorded
+    noise = np.array([noise_level(diff[comp.use, j]) for j in range(diff.shape[1])])
+    noise = np.fmax(comp.noise, np.nan_to_num(noise, nan=0.0))
+    return replace(comp, noise=noise)
+
+
 def residual(comp: Comparison, simulated: np.ndarray, *, fit_mask: np.ndarray | None = None,
              delays: Sequence[float] | None = None) -> Residual:
     """Residuals of ``simulated`` (layout of ``comp.recorded``), the nuisance fitted on
     ``fit_mask`` (default: the training samples)."""
     fit_mask = comp.train if fit_mask is None else fit_mask
-    delays = np.linspace(0.0, MAX_DELAY, 7) if delays is None else delays
+    if delays is None:
+        # replayed on recorded inputs, inputs and outputs share the logger's delay: none to find
+        delays = (0.0,) if comp.inputs_mode else np.linspace(0.0, MAX_DELAY, 7)
     best = None
     for delay in delays:
         recorded = _shifted(comp, float(delay))
@@ -276,3 +292,51 @@ def section_scores(comp: Comparison, res: Residual, sections: Sequence[tuple]
                     else 1.0
         out.append(SectionScore(k, label, kind, float(s0), float(s1), energy, p))
     return out
+
+
+def replay_floor(rec: Recording, comp: Comparison, result, car, *, seed: int = 0
+                 ) -> np.ndarray:
+    """The held-out residual energy per series a correct model would leave: the calibrated
+    car's own run logged as the recording was (same channels, rate and noise, estimated from
+    the recording), replayed on the same car (a parametric bootstrap of the replay's floor).
+
+    Parameters
+    ----------
+    rec, comp
+        The recording and its comparison (noise per series).
+    result
+        The calibrated car's replay of ``rec`` (a :class:`vehicle.simulation.DriveRun`).
+    car
+        The calibrated car.
+    """
+    from diagnose.hypotheses import Evaluator, heldout_energy
+    from diagnose.recording import Recording as _Recording
+    from diagnose.replay import replay_path
+    from diagnose.synthetic import log
+
+    logged = [c for c in ("position_x", "position_y", "vx", "vy", "ax", "ay", "yaw_rate",
+                          "steer", "throttle", "brake", "wheel_speed") if rec.has(c)]
+    sigma = {}
+    for name in logged:
+        if name in comp.keys:
+            sigma[name] = float(comp.noise[comp.column(name)])
+        elif any(k.startswith(name + "[") for k in comp.keys):
+            sigma[name] = float(np.mean([comp.noise[j] for j, k in enumerate(comp.keys)
+                                         if k.startswith(name + "[")]))
+        elif name.startswith("position"):
+            sigma[name] = 0.05
+        else:
+            sigma[name] = noise_level(np.asarray(rec.channel(name), dtype=float))
+    step = float(np.median(np.diff(comp.time)))
+    ds = log(result, np.random.default_rng(seed), noise=0.0, rate=1.0 / step,
+             channels=logged, sigma=sigma, start=float(result.record[0, 0]))
+    twin = _Recording(ds, source=f"replay floor of {rec.source}")
+    replay = replay_path(twin)
+    twin_comp = prepare(twin, replay, comp.channels, car.vehicle)
+    twin_comp = replace(twin_comp, noise=comp.noise[:len(twin_comp.keys)]) \
+        if twin_comp.keys == comp.keys else twin_comp
+    ev = Evaluator(replay, twin_comp, car)
+    res = ev.residual()
+    if res is None or twin_comp.keys != comp.keys:
+        return np.ones(len(comp.keys))
+    return np.nan_to_num(heldout_energy(twin_comp, res), nan=1.0)

@@ -23,19 +23,36 @@ import numpy as np
 from diagnose import compare
 from diagnose.calibration import CALIBRATED, Calibration, apply, calibrate
 from diagnose.features import Term, sparse_terms
-from diagnose.hypotheses import Evaluator, Fit, candidates, fit_candidate, heldout_energy
+from diagnose.hypotheses import (
+    Candidate,
+    Evaluator,
+    Fit,
+    candidates,
+    fit_candidate,
+    heldout_energy,
+    refit_jointly,
+    screen,
+)
 from diagnose.recording import Recording
-from diagnose.replay import Car, ReplayPath, comparable, replay_path
+from diagnose.replay import CELL, Car, ReplayPath, comparable, replay_path
 from vehicle.effects import EFFECTS, AppliedEffect
 
-#: A series mismatches when its held-out mean squared normalised residual exceeds this.
-MISMATCH = 4.0
+#: A series mismatches when its held-out mean squared smoothed normalised residual exceeds
+#: this (1 is the noise) ...
+MISMATCH = 10.0
+#: ... and exceeds the floor a correct model leaves (:func:`diagnose.compare.replay_floor`)
+#: by this factor.
+FLOOR_FACTOR = 3.0
 #: A hypothesis explains the mismatch when it cuts the held-out error by at least this share.
 EXPLAINS = 0.3
+#: The best hypothesis is refitted jointly with the calibration when its score passes this.
+JOINT_FROM = 0.1
 #: A pair must do better than its best member by this share of the error to be preferred.
 PAIR_GAIN = 0.1
 #: Penalty on the held-out error reduction per fitted parameter (prefers the simpler).
 PER_PARAMETER = 0.02
+#: Hypotheses fitted in full after the screening (each of a distinct effect).
+FULL_FITS = 3
 #: Inputs of an inputs-mode replay, equal by construction, not compared.
 INPUTS = ("steer",)
 
@@ -97,6 +114,11 @@ class Diagnosis:
     simulated_after: np.ndarray = field(repr=False)
 
 
+def excess(energy: np.ndarray, floor: np.ndarray) -> np.ndarray:
+    """Energy above the replay's floor (at least the noise's 1)."""
+    return np.maximum(energy - floor, 0.0) + 1.0
+
+
 def _error(energy: np.ndarray, keys: Sequence[int]) -> float:
     """RMS normalised residual over series ``keys`` [noise units]."""
     if not len(keys):
@@ -136,7 +158,8 @@ def _locations(comp: compare.Comparison, replay: ReplayPath, before: compare.Res
         if share >= 0.15 and p < 1e-3:
             inside = comp.use & (comp.section == k)
             t = comp.time[inside] if inside.any() else np.array([np.nan])
-            series = [comp.keys[j] for j in keys if sc.energy[j] > MISMATCH and sc.p_value[j] < 1e-3]
+            series = [comp.keys[j] for j in keys
+                      if sc.energy[j] > MISMATCH and sc.p_value[j] < 1e-3]
             out.append(Location(sc.label, sc.kind, sc.s0, sc.s1, float(t[0]), float(t[-1]),
                                 series, round(share, 3), p))
     return out
@@ -170,33 +193,44 @@ def _series(comp: compare.Comparison) -> dict:
     return {k: comp.recorded[:, j] for j, k in enumerate(comp.keys)}
 
 
-def _describe(fit: Fit) -> dict:
+def _describe(fit: Fit, replay: ReplayPath) -> dict:
+    """Fitted values with their standard errors, a local effect's stretch in metres."""
     out = {}
+    cells = replay.cells
     for applied in fit.applied:
         effect = EFFECTS.get(applied.name)
         for name, value in applied.values.items():
             key = f"{applied.name}.{name}"
             if applied.sections:
                 key += "[" + ",".join(map(str, applied.sections)) + "]"
-            out[key] = {"value": value, "error": fit.errors.get(key, float("nan")),
-                        "unit": effect.parameter(name).unit,
-                        "sections": [f"S{s + 1}" for s in applied.sections],
-                        "wheel": applied.option or None}
+            entry = {"value": value, "error": fit.errors.get(key, float("nan")),
+                     "unit": effect.parameter(name).unit, "wheel": applied.option or None}
+            shown = f"{applied.name}.{name}"
+            if applied.sections:
+                s0 = float(cells[min(applied.sections)])
+                s1 = float(cells[max(applied.sections)] + CELL)
+                entry.update(s_from_m=s0, s_to_m=s1)
+                shown += f"[{s0:.0f}-{s1:.0f} m]"
+            if applied.option:
+                shown += f"[{applied.option}]"
+            out[shown] = entry
     return out
 
 
-def _verdict_text(fit: Fit, locations: list[Location], before: float, after: float) -> str:
-    parts = []
-    for applied in fit.applied:
-        effect = EFFECTS.get(applied.name)
-        parts.append(f"{applied.name.replace('_', ' ')} ({applied.describe()}): "
-                     f"{effect.physics}")
+def _verdict_text(fit: Fit, parameters: dict, locations: list[Location], before: float,
+                  after: float) -> str:
+    """The verdict in words: what was left out, its fitted values, where, before and after."""
+    values = "; ".join(
+        f"{key} = {v['value']:.4g}" + ("" if v["unit"] == "1" else f" {v['unit']}")
+        + (f" +- {v['error']:.2g}" if np.isfinite(v["error"]) else "")
+        for key, v in parameters.items())
+    physics = " ".join(dict.fromkeys(EFFECTS.get(a.name).physics for a in fit.applied))
+    names = " and ".join(dict.fromkeys(a.name.replace("_", " ") for a in fit.applied))
     where = ", ".join(f"{loc.label} ({loc.kind}, {loc.s0:.0f}-{loc.s1:.0f} m, "
                       f"t = {loc.t0:.1f}-{loc.t1:.1f} s)" for loc in locations) or \
         "throughout the recording"
-    left_out = " and ".join(parts)
-    return (f"Left out of the model: {left_out} It shows in {where}. With it the held-out "
-            f"error falls from {before:.2f} to {after:.2f} (in noise units).")
+    return (f"Left out of the model: {names} ({values}). {physics} It shows in {where}. With "
+            f"it the held-out error falls from {before:.2f} to {after:.2f} (noise units).")
 
 
 def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
@@ -221,7 +255,7 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     replay = replay_path(rec)
     channels = [c for c in comparable(rec)
                 if not (replay.mode == "inputs" and c in INPUTS)]
-    comp = compare.prepare(rec, replay, channels)
+    comp = compare.prepare(rec, replay, channels, car.vehicle)
     ev = Evaluator(replay, comp, car)
     if calibrate_first:
         cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car)
@@ -232,27 +266,68 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     baseline = ev.residual()
     if baseline is None:
         raise RuntimeError("the calibrated car cannot replay the recording")
-    energy0 = heldout_energy(comp, baseline)
-    mismatching = [j for j in range(len(comp.keys)) if energy0[j] > MISMATCH]
+    # the noise the replay itself carries from noisy inputs counts as noise from here on
+    comp = compare.with_replay_noise(comp, comp.recorded + baseline.values * comp.noise)
+    ev.comparison = comp
+    baseline = ev.residual()
+    floor = compare.replay_floor(rec, comp, ev.last_run, ev.car)
+    ev.evaluations += 2
+    raw0 = heldout_energy(comp, baseline)
+    # what stands above the floor a correct model would leave is the mismatch
+    energy0 = excess(raw0, floor)
+    mismatching = [j for j in range(len(comp.keys))
+                   if raw0[j] > MISMATCH and raw0[j] > FLOOR_FACTOR * floor[j]]
     before = _error(energy0, mismatching)
     names = list(effects) if effects is not None else [n for n in EFFECTS.names()
                                                         if n != "none"]
     fits: list[Fit] = []
+    screened: list[tuple[float, Candidate]] = []
     if mismatching:
         cands = [c for n in names for c in candidates(ev, baseline, EFFECTS.get(n))]
+        # every candidate screened by a linearised fit, the most promising fitted in full
         for i, cand in enumerate(cands):
             if progress:
-                progress("hypotheses", i, len(cands))
+                progress("hypotheses", i, len(cands) + FULL_FITS)
+            screened.append((screen(ev, baseline, cand), cand))
+        screened.sort(key=lambda x: -x[0])
+        kept, seen = [], set()
+        for gain, cand in screened:
+            effect_name = cand.templates[0].name
+            if effect_name not in seen and gain > 0.0:
+                seen.add(effect_name)
+                kept.append(cand)
+            if len(kept) == FULL_FITS:
+                break
+        for i, cand in enumerate(kept):
+            if progress:
+                progress("hypotheses", len(cands) + i, len(cands) + FULL_FITS)
             fits.append(fit_candidate(ev, cand))
         if progress:
-            progress("hypotheses", len(cands), len(cands))
+            progress("hypotheses", len(cands) + FULL_FITS, len(cands) + FULL_FITS)
+
+    def judged(fit: Fit) -> list[int]:
+        """The mismatching series a hypothesis' physics acts on (its effects' channels)."""
+        acts = {c for a in fit.applied for c in EFFECTS.get(a.name).shows_in}
+        return [j for j in mismatching if comp.keys[j].split("[")[0] in acts]
 
     def score(fit: Fit) -> float:
-        return _reduction(before, _error(fit.heldout, mismatching)) \
+        keys = judged(fit)
+        after_all = _error(excess(fit.heldout, floor), mismatching)
+        if not keys or after_all > 1.02 * before:
+            return -1.0  # acts on nothing that mismatches, or worsens the whole
+        return _reduction(_error(energy0, keys), _error(excess(fit.heldout, floor), keys)) \
             - PER_PARAMETER * fit.n_parameters
 
     fits.sort(key=score, reverse=True)
     best = fits[0] if fits else None
+    if best is not None and score(best) > JOINT_FROM:
+        # the calibration and the best hypothesis refitted together: what the calibration
+        # took of the effect before it was modelled is given back
+        joint, joint_cal = refit_jointly(ev, car, cal, best)
+        if score(joint) > score(best):
+            fits[0], best, cal = joint, joint, joint_cal
+        else:
+            ev.car = apply(car, cal.factors)
     chosen = None
     if best is not None and score(best) >= EXPLAINS:
         chosen = best
@@ -266,8 +341,6 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
                 tops.append(f)
             if len(tops) == 3:
                 break
-        from diagnose.hypotheses import Candidate
-
         for a in range(len(tops)):
             for b in range(a + 1, len(tops)):
                 templates = tuple(AppliedEffect(x.name, {}, x.sections, x.option)
@@ -275,21 +348,25 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
                 pair = fit_candidate(ev, Candidate(f"{tops[a].name}+{tops[b].name}",
                                                    templates))
                 fits.append(pair)
-                if score(pair) >= EXPLAINS and score(pair) >= score(best) + PAIR_GAIN:
-                    if chosen is None or score(pair) > score(chosen):
-                        chosen = pair
+                if score(pair) >= EXPLAINS and score(pair) >= score(best) + PAIR_GAIN \
+                        and (chosen is None or score(pair) > score(chosen)):
+                    chosen = pair
         fits.sort(key=score, reverse=True)
-    ranking = [{"hypothesis": f.name, "heldout_error": round(_error(f.heldout, mismatching), 4),
-                "reduction": round(_reduction(before, _error(f.heldout, mismatching)), 4),
+    ranking = [{"hypothesis": f.name,
+                "heldout_error": round(_error(excess(f.heldout, floor),
+                                              judged(f) or mismatching), 4),
+                "heldout_error_before": round(_error(energy0, judged(f) or mismatching), 4),
+                "reduction": round(score(f) + PER_PARAMETER * f.n_parameters, 4),
                 "parameters": f.n_parameters} for f in fits]
     features: list[Term] = []
     if chosen is not None:
-        after = _error(chosen.heldout, mismatching)
-        locations = _locations(comp, replay, baseline, chosen.residual, mismatching)
-        verdict = _verdict_text(chosen, locations, before, after)
+        before = _error(energy0, judged(chosen))
+        after = _error(excess(chosen.heldout, floor), judged(chosen))
+        locations = _locations(comp, replay, baseline, chosen.residual, judged(chosen))
+        parameters = _describe(chosen, replay)
+        verdict = _verdict_text(chosen, parameters, locations, before, after)
         mechanism = "+".join(dict.fromkeys(a.name for a in chosen.applied))
         outcome = "explained"
-        parameters = _describe(chosen)
         sim_after = _simulated(ev, chosen.residual)
     else:
         after = before

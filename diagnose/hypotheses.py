@@ -13,12 +13,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from diagnose.calibration import fit_factors
+from diagnose.calibration import CALIBRATED, ROBUST_SCALE, Calibration, apply, fit_factors
 from diagnose.compare import Comparison, Residual, residual, simulated_matrix
 from diagnose.replay import Car, ReplayPath, drive, replay_channels
 from vehicle.effects import EFFECTS, AppliedEffect, Effect
 from vehicle.simulation import RunError
 
+#: Series that integrate a missing force (speeds): their rate locates it.
+INTEGRATING = ("vx", "wheel_speed")
+#: A local effect's stretch holds the residual above this share of its peak.
+PEAK_SHARE = 0.2
 #: Local effects are fitted on at most this many of the sections where their channels stand out.
 MAX_LOCAL_SECTIONS = 2
 
@@ -40,6 +44,7 @@ class Evaluator:
     car: Car
     evaluations: int = 0
     failures: int = 0
+    last_run: object = field(default=None, repr=False)
 
     def residual(self, effects: Sequence[AppliedEffect] = (), car: Car | None = None
                  ) -> Residual | None:
@@ -50,6 +55,7 @@ class Evaluator:
         except RunError:
             self.failures += 1
             return None
+        self.last_run = result
         simulated = simulated_matrix(self.comparison,
                                      replay_channels(self.replay, result,
                                                      self.comparison.channels))
@@ -167,6 +173,34 @@ def fit_candidate(ev: Evaluator, cand: Candidate, *, max_evaluations: int | None
                ev.evaluations - start_count, n, res)
 
 
+def screen(ev: Evaluator, baseline: Residual, cand: Candidate, *, step: float = 0.15
+           ) -> float:
+    """Cost reduction on the fitting samples a linearised fit of ``cand`` predicts.
+
+    One replay per parameter, at ``step`` of its half-range from neutral, gives the Jacobian;
+    the Gauss-Newton step from neutral and the quadratic model give the predicted cost.
+    """
+    r0 = ev.train_vector(baseline)
+    columns = []
+    free = cand.parameters()
+    for i, name in free:
+        values: list[dict] = []
+        for _j, t in enumerate(cand.templates):
+            e = EFFECTS.get(t.name)
+            values.append({p.name: e.neutral[p.name] for p in e.parameters})
+        e = EFFECTS.get(cand.templates[i].name)
+        p = e.parameter(name)
+        values[i][name] = _to_value(p, e.neutral[name], step)
+        applied = [AppliedEffect(t.name, values[j], t.sections, t.option)
+                   for j, t in enumerate(cand.templates)]
+        columns.append((ev.train_vector(ev.residual(applied)) - r0) / step)
+    jac = np.stack(columns, axis=1)
+    delta, *_ = np.linalg.lstsq(jac, -r0, rcond=None)
+    delta = np.clip(delta, -1.0, 1.0)
+    predicted = r0 + jac @ delta
+    return float(r0 @ r0 - predicted @ predicted)
+
+
 def candidates(ev: Evaluator, baseline: Residual, effect: Effect) -> list[Candidate]:
     """The ways an effect can be fitted to this recording: one per wheel for a wheel option,
     on the sections where its channels stand out for a local effect."""
@@ -198,8 +232,21 @@ def mismatch_spans(comp: Comparison, res: Residual, keys: Sequence[int], *,
                    ) -> list[tuple[float, float, float]]:
     """Stretches of path where the smoothed residual of series ``keys`` stands above
     ``level`` (mean square over the series), as ``(s0, s1, weight)``, heaviest first."""
-    energy = np.nanmean(res.smooth[:, list(keys)] ** 2, axis=1)
-    hot = comp.use & (np.nan_to_num(energy) > level)
+    columns = []
+    for j in keys:
+        series = res.smooth[:, j]
+        if comp.keys[j].split("[")[0] in INTEGRATING:
+            # a speed gains while the force is missing and keeps what it gained: its rate
+            # shows where the force acts, scaled to unit spread
+            rate = np.gradient(np.nan_to_num(series), comp.time)
+            spread = np.nanmedian(np.abs(rate[comp.use])) / 0.6745
+            series = rate / spread if spread > 0 else rate * 0.0
+        columns.append(series)
+    energy = np.nan_to_num(np.nanmean(np.stack(columns, axis=1) ** 2, axis=1))
+    # where it stands out: above the noise, and within a few times of its peak (a mismatch
+    # spread thinly over the whole recording is not where a local effect acts)
+    peak = float(np.max(energy[comp.use])) if comp.use.any() else 0.0
+    hot = comp.use & (energy > max(level, PEAK_SHARE * peak))
     spans: list[list[float]] = []
     for i in np.flatnonzero(hot):
         s = float(comp.s[i])
@@ -210,3 +257,55 @@ def mismatch_spans(comp: Comparison, res: Residual, keys: Sequence[int], *,
             spans.append([s, s, float(energy[i])])
     out = [(a, b, w) for a, b, w in spans if b - a >= shortest]
     return sorted(out, key=lambda x: -x[2])
+
+
+def refit_jointly(ev: Evaluator, nominal: Car, calibration: Calibration, fit: Fit, *,
+                  max_evaluations: int = 12) -> tuple[Fit, Calibration]:
+    """The calibration factors and the hypothesis' parameters fitted together, from where
+    each was fitted alone; the evaluator's car is left at the new calibration."""
+    names = [p.name for p in CALIBRATED]
+    effects = [EFFECTS.get(a.name) for a in fit.applied]
+    free = [(i, p.name) for i, e in enumerate(effects) for p in e.parameters]
+    n_cal = len(names)
+    lower = np.array([p.lower for p in CALIBRATED] + [p.lower for e in effects
+                                                      for p in e.parameters])
+    upper = np.array([p.upper for p in CALIBRATED] + [p.upper for e in effects
+                                                      for p in e.parameters])
+    start = np.array([calibration.factors[n] for n in names]
+                     + [fit.applied[i].values[nm] for i, nm in free])
+    start = np.clip(start, lower, upper)
+    scale = upper - lower
+
+    def build(x: np.ndarray) -> tuple[Car, list[AppliedEffect]]:
+        values: list[dict] = [dict() for _ in fit.applied]
+        for (i, nm), xi in zip(free, x[n_cal:], strict=True):
+            values[i][nm] = float(xi)
+        applied = [AppliedEffect(a.name, values[i], a.sections, a.option)
+                   for i, a in enumerate(fit.applied)]
+        return apply(nominal, dict(zip(names, map(float, x[:n_cal]), strict=True))), applied
+
+    def objective(z: np.ndarray) -> np.ndarray:
+        car, applied = build(lower + z * scale)
+        return ev.train_vector(ev.residual(applied, car=car))
+
+    before = ev.evaluations
+    z, err_z, cost, _ = fit_factors(objective, [f"p{i}" for i in range(start.size)],
+                                    np.zeros(start.size), np.ones(start.size),
+                                    (start - lower) / scale, max_evaluations=max_evaluations,
+                                    loss="soft_l1", f_scale=ROBUST_SCALE)
+    x = lower + z * scale
+    errors_x = err_z * scale
+    car, applied = build(x)
+    ev.car = car
+    res = ev.residual(applied)
+    errors = {}
+    for _k, ((i, nm), e) in enumerate(zip(free, errors_x[n_cal:], strict=True)):
+        key = f"{fit.applied[i].name}.{nm}"
+        if fit.applied[i].sections:
+            key += "[" + ",".join(map(str, fit.applied[i].sections)) + "]"
+        errors[key] = float(e)
+    cal = Calibration(dict(zip(names, map(float, x[:n_cal]), strict=True)),
+                      dict(zip(names, map(float, errors_x[:n_cal]), strict=True)), cost,
+                      calibration.evaluations + ev.evaluations - before)
+    return Fit(fit.name, applied, errors, cost, heldout_energy(ev.comparison, res),
+               fit.evaluations + ev.evaluations - before, fit.n_parameters, res), cal

@@ -1,6 +1,6 @@
 """A recording: a validated xarray Dataset of the channels of :mod:`diagnose.channels`, in SI.
 
-Every problem is an :class:`parrt.inputs.InputError` naming the file and the channel (and the
+Every problem is an :class:`toolbox.inputs.InputError` naming the file and the channel (and the
 line for CSV); short NaN gaps are kept as NaN (masked) with a :class:`RecordingWarning` saying
 how many samples, what fraction and the longest gap.
 """

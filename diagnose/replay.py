@@ -12,16 +12,15 @@ residuals can be located on it.
 
 from __future__ import annotations
 
+import time as time_module
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-
-import time as time_module
 
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
 
 from diagnose.recording import Recording
-from parrt.inputs import InputError
+from toolbox.inputs import InputError
 from vehicle import kernels as vk
 from vehicle.driver import DriverParameters, SimulationSettings
 from vehicle.effects import AppliedEffect
@@ -41,19 +40,27 @@ STRAIGHT_RADIUS = 400.0
 #: Shortest section [m]; shorter runs of one kind join a neighbour.
 MIN_SECTION = 25.0
 #: Width of the Gaussian smoothing of the recorded steer and speed inputs [s].
-INPUT_SMOOTHING = 0.03
-#: Width of the Gaussian smoothing of the recorded speed the replay holds [s]: its noise,
+INPUT_SMOOTHING = 0.08
+#: The same for the pedals [s]: their steps are fast, and their noise barely moves the car.
+PEDAL_SMOOTHING = 0.02
+#: Whether recorded pedals drive the replay (else the speed controller holds the recorded
+#: speed alone, and the pedals it needs are compared with the recorded ones).
+PEDALS_DRIVE = True
+#: Width of the smoothing of the recorded speed the replay holds [s]: its noise,
 #: differentiated into the feedforward, would swamp it.
-ACCEL_SMOOTHING = 0.25
+ACCEL_SMOOTHING = 1.0
 #: The same when the recorded pedals drive the car and the speed only corrects drift [s].
-PEDAL_SPEED_SMOOTHING = 1.0
+PEDAL_SPEED_SMOOTHING = 0.5
 #: Speed below which the car counts as at rest [m/s].
 MIN_SPEED = 1.5
+#: Slowest speed compared [m/s]: the tyres' low-speed transients and a stop are not what
+#: the catalogue explains.
+COMPARED_SPEED = 5.0
 #: Distance at the start left out of the comparison while the car settles [m].
 SETTLING = 30.0
 
 #: Channels a replay can be compared on: recording name → how the run gives it.
-COMPARED = ("vx", "vy", "ax", "ay", "yaw_rate", "steer", "throttle", "brake", "wheel_speed",
+COMPARED = ("vx", "vy", "ax", "ay", "yaw_rate", "steer", "pedal_force", "wheel_speed",
             "Fx", "Fy", "Fz", "Mz")
 _CHASSIS = {"vx": vk.C_VX, "vy": vk.C_VY, "ax": vk.C_AX, "ay": vk.C_AY, "yaw_rate": vk.C_R,
             "steer": vk.C_STEER}
@@ -191,6 +198,17 @@ def _speed(rec: Recording) -> np.ndarray:
                      expected="the longitudinal speed, which the replay follows")
 
 
+def _smooth_speed(speed: np.ndarray, width: float) -> np.ndarray:
+    """The recorded speed smoothed over about ``width`` samples by a local quadratic
+    (Savitzky-Golay), which, unlike a plain average, keeps a ramp unbiased up to the ends."""
+    from scipy.signal import savgol_filter
+
+    window = int(2 * round(1.5 * width) + 1)
+    if window < 5 or speed.size <= window:
+        return speed
+    return savgol_filter(speed, window, 2, mode="interp")
+
+
 def segment(s: np.ndarray, curvature: np.ndarray) -> list[tuple[str, str, float, float]]:
     """Straights and left and right turns along a path, each at least MIN_SECTION long.
 
@@ -315,7 +333,7 @@ def replay_path(rec: Recording, *, deceleration: float = 4.0, inputs: bool = Tru
         np.ascontiguousarray(v2),
         np.ascontiguousarray(acc), v2.copy(), acc.copy(), name=f"replay of {rec.source}",
         nominal_lap_time=float(t[-1] - t[0]))
-    compared = (sample_s > SETTLING) & (sample_s < length - 5.0) & (speed > 2.0 * MIN_SPEED)
+    compared = (sample_s > SETTLING) & (sample_s < length - 5.0) & (speed > COMPARED_SPEED)
     steer = throttle = brake = None
     if rec.has("steer") and inputs:
         # the steer drives the car: sensor noise smoothed over a few samples first
@@ -323,14 +341,15 @@ def replay_path(rec: Recording, *, deceleration: float = 4.0, inputs: bool = Tru
         steer = gaussian_filter1d(_finite_interp(rec.channel("time"), rec.channel("steer"))
                                   [first:last], max(INPUT_SMOOTHING / step_t, 0.5))
         # the speed is held by a controller, which must not chase the sensor's noise
-        if rec.has("throttle") and rec.has("brake"):
+        if PEDALS_DRIVE and rec.has("throttle") and rec.has("brake"):
             # with the pedals driving, the speed only corrects slow drift
-            speed = gaussian_filter1d(speed, PEDAL_SPEED_SMOOTHING / step_t)
+            speed = _smooth_speed(speed, PEDAL_SPEED_SMOOTHING / step_t)
             throttle, brake = (np.clip(gaussian_filter1d(_finite_interp(
                 rec.channel("time"), rec.channel(name))[first:last],
-                max(INPUT_SMOOTHING / step_t, 0.5)), 0.0, 1.0) for name in ("throttle", "brake"))
+                max(PEDAL_SMOOTHING / step_t, 0.5)), -0.05, 1.0)
+                for name in ("throttle", "brake"))  # noise about 0 kept: clipping it biases
         else:
-            speed = gaussian_filter1d(speed, ACCEL_SMOOTHING / step_t)
+            speed = _smooth_speed(speed, ACCEL_SMOOTHING / step_t)
     return ReplayPath(path, sample_s, length, sections, t, compared, first, last, steer,
                       speed, throttle, brake)
 
@@ -349,9 +368,11 @@ def scaled_tyre(tyre: TableTyre, lateral: float) -> TableTyre:
 
 #: Replay speed controller: proportional [1/s] and integral [1/s2] gains on the speed error.
 REPLAY_GAINS = (4.0, 4.0)
-#: With the recorded pedals driving: the slow correction that keeps the recorded speed [1/s,
-#: 1/s2]; slow, so that it shows what the model's forces miss rather than chase noise.
-PEDAL_GAINS = (0.3, 0.05)
+#: With the recorded pedals driving: the correction that holds the replay on the recorded
+#: speed [1/s, 1/s2]. Tight, so that a force the model misses shows where it acts, as the
+#: correction's share of the pedal force and in the accelerometer, and the lateral response
+#: is compared at the recorded speed.
+PEDAL_GAINS = (3.0, 2.0)
 
 
 def drive(replay: ReplayPath, car: Car, effects: Sequence[AppliedEffect] = ()) -> DriveRun:
@@ -449,6 +470,9 @@ def simulated_channels(at_values: np.ndarray, result: DriveRun,
             out[name] = np.stack([at(rows[:, vk.C_OMEGA + i]) for i in range(4)], axis=1)
         elif name in ("throttle", "brake"):
             out[name] = at(pedals(rows, vp)[0 if name == "throttle" else 1])
+        elif name == "pedal_force":
+            out[name] = at(pedal_force(*pedals(rows, vp), 0.5 * (rows[:, vk.C_OMEGA]
+                                                             + rows[:, vk.C_OMEGA + 1]), vp))
         else:
             raise KeyError(name)
     return out
@@ -468,14 +492,38 @@ def pedals(record: np.ndarray, vehicle: VehicleParameters) -> tuple[np.ndarray, 
     return total(vk.W_TDRIVE) / limit, total(vk.W_TBRAKE) / vehicle["max_brake_torque"]
 
 
-def recorded_channels(rec: Recording, wanted: Sequence[str]) -> dict[str, np.ndarray]:
+def pedal_force(throttle: np.ndarray, brake: np.ndarray, omega_front: np.ndarray,
+                vehicle: VehicleParameters) -> np.ndarray:
+    """Longitudinal force the pedals ask of the tyres [N]: drive torque less brake torque over
+    the loaded radius, through the linear pedal map of :func:`pedals`.
+
+    One signed series rather than two pedals: a correction of either sign shows in it as it
+    is, where split over two pedals it would be rectified.
+    """
+    power = vehicle["max_power"] * vehicle["driveline_efficiency"]
+    limit = np.minimum(vehicle["max_axle_torque"], power / np.maximum(omega_front, 1e-6))
+    return (throttle * limit - brake * vehicle["max_brake_torque"]) / vehicle["loaded_radius"]
+
+
+def recorded_channels(rec: Recording, wanted: Sequence[str],
+                      vehicle: VehicleParameters | None = None) -> dict[str, np.ndarray]:
     """The recording's channels in the layout of :func:`simulated_channels` (wheel channels
-    ``(n, 4)`` LF, RF, LR, RR with NaN for wheels not recorded)."""
+    ``(n, 4)`` LF, RF, LR, RR with NaN for wheels not recorded); ``pedal_force`` is derived
+    from the pedals through ``vehicle``'s pedal map."""
     from diagnose.channels import WHEELS, spec
 
     out: dict[str, np.ndarray] = {}
     for name in wanted:
-        if "wheel" in spec(name).dims:
+        if name == "pedal_force":
+            t = rec.channel("time")
+            if rec.has("wheel_speed") and {"LF", "RF"} <= set(rec.wheels_of("wheel_speed")):
+                omega = 0.5 * (_finite_interp(t, rec.channel("wheel_speed", wheel="LF"))
+                               + _finite_interp(t, rec.channel("wheel_speed", wheel="RF")))
+            else:
+                omega = _speed(rec) / vehicle["rolling_radius"]
+            out[name] = pedal_force(_finite_interp(t, rec.channel("throttle")),
+                                    _finite_interp(t, rec.channel("brake")), omega, vehicle)
+        elif "wheel" in spec(name).dims:
             n = rec.channel("time").size
             block = np.full((n, 4), np.nan)
             for wheel in rec.wheels_of(name):
@@ -487,8 +535,10 @@ def recorded_channels(rec: Recording, wanted: Sequence[str]) -> dict[str, np.nda
 
 
 def comparable(rec: Recording) -> list[str]:
-    """Channels of COMPARED the recording holds."""
-    return [name for name in COMPARED if rec.has(name)]
+    """Channels of COMPARED the recording holds (``pedal_force`` when it holds both pedals)."""
+    return [name for name in COMPARED
+            if (rec.has("throttle") and rec.has("brake") if name == "pedal_force"
+                else rec.has(name))]
 
 
 __all__ = ["COMPARED", "Car", "ReplayPath", "RunError", "comparable", "drive",

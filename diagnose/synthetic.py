@@ -47,7 +47,7 @@ class Truth:
     size : str
         ``"small"`` or ``"large"``: the lower or upper half of the effect's realistic range.
     noise : float
-        Sensor noise as a fraction of each channel's RMS.
+        Sensor noise as a fraction of each channel's standard deviation.
     track : str
         Name of the track driven.
     """
@@ -88,7 +88,9 @@ def random_track(rng: np.random.Generator, name: str = "generated") -> Track:
                                     direction=int(np.sign(shift)), lateral_shift=shift))
             end = speed
         speed = end
-    sections.append(Section(f"G{n + 1}", "straight", 120.0, speed, speed))
+    # at the end the car slows to a stop at a gentle 2.5 m/s2 (no locked wheels)
+    sections.append(Section(f"G{n + 1}", "straight", 60.0, speed, speed))
+    sections.append(Section(f"G{n + 2}", "straight", speed ** 2 / 5.0 + 5.0, speed, 0.0))
     return Track(name, tuple(sections), transition_length=20.0)
 
 
@@ -156,16 +158,18 @@ def drive_track(car: Car, track: Track, effects: Sequence[AppliedEffect] = ()) -
 
 
 def log(result: DriveRun, rng: np.random.Generator, *, noise: float, rate: float = 50.0,
-        delay: float = 0.0, bias: dict | None = None, channels: Sequence[str] = LOGGED
-        ) -> xr.Dataset:
-    """What a logger holds of a run: channels at ``rate`` [Hz], delayed by ``delay`` [s], with
-    noise of ``noise`` times each channel's RMS and additive ``bias`` per channel."""
+        delay: float = 0.0, bias: dict | None = None, channels: Sequence[str] = LOGGED,
+        sigma: dict | None = None, start: float = 0.0) -> xr.Dataset:
+    """What a logger holds of a run: channels at ``rate`` [Hz] from ``start`` [s], delayed by
+    ``delay`` [s], with white noise of ``noise`` times each channel's standard deviation over
+    the run (its range of use), or of ``sigma[channel]`` [SI] where given, and additive
+    ``bias`` per channel."""
     from diagnose.replay import pedals
 
     record = result.record
     t_run = record[:, vk.C_T]
     moving_end = t_run[-1]
-    time = np.arange(0.0, moving_end, 1.0 / rate)
+    time = np.arange(start, moving_end, 1.0 / rate)
     bias = bias or {}
 
     def at(values: np.ndarray, lag: float) -> np.ndarray:
@@ -191,8 +195,10 @@ def log(result: DriveRun, rng: np.random.Generator, *, noise: float, rate: float
             scale = 0.05  # m, a differential GNSS receiver
             values = values + rng.normal(0.0, scale, values.shape)
         else:
-            rms = float(np.sqrt(np.mean(values ** 2)))
-            values = values + rng.normal(0.0, noise * rms, values.shape) + bias.get(name, 0.0)
+            spread = float(np.std(values))
+            scale = (sigma or {}).get(name, noise * spread)
+            values = values + rng.normal(0.0, scale, values.shape) \
+                + bias.get(name, 0.0)
         if name in ("throttle", "brake"):
             values = np.clip(values, -0.05, 1.05)
         data[name] = (declared.dims, values, {"units": declared.unit})
@@ -255,7 +261,7 @@ def generate(car: Car, rng: np.random.Generator, effect: str | None, *, noise: f
     effect
         Registry name of the effect concealed, or None.
     noise
-        Sensor noise as a fraction of each channel's RMS.
+        Sensor noise as a fraction of each channel's standard deviation.
     large
         Effect value from the upper half of its range (default: drawn).
     """
@@ -271,8 +277,8 @@ def generate(car: Car, rng: np.random.Generator, effect: str | None, *, noise: f
                                        else rng.uniform() < 0.3) else [])
     spans = [] if applied is None else effect_spans(
         clean, result, noise, [c for c in EFFECTS.get(applied.name).shows_in
-                               if c in ("ax", "ay", "yaw_rate", "steer", "vy", "throttle",
-                                        "brake", "wheel_speed")] or ["steer"])
+                               if c in ("ax", "ay", "yaw_rate", "vy", "pedal_force", "vx",
+                                        "wheel_speed")] or ["yaw_rate"])
     bias = {"ax": float(rng.normal(0.0, 0.05)), "ay": float(rng.normal(0.0, 0.05)),
             "yaw_rate": float(rng.normal(0.0, 0.002))}
     delay = float(rng.uniform(0.0, 0.02))

@@ -1,7 +1,7 @@
 """Units accepted in recordings, one small explicit table per quantity, converted at the edge to SI.
 
 A value ``v`` in unit ``u`` is ``v * factor + offset`` in the quantity's SI unit. Only the units
-listed are accepted: an unknown unit is an :class:`parrt.inputs.InputError` that lists the
+listed are accepted: an unknown unit is an :class:`toolbox.inputs.InputError` that lists the
 accepted ones, never a guess.
 """
 

@@ -1,7 +1,7 @@
 """Checks of a recording's Dataset against the schema of :mod:`diagnose.channels`.
 
 :func:`normalise` returns the Dataset in SI with CF attributes and the notes of masked NaN
-gaps; every problem is an :class:`parrt.inputs.InputError` naming the file, the channel, and the
+gaps; every problem is an :class:`toolbox.inputs.InputError` naming the file, the channel, and the
 CSV column and line where there is one.
 """
 

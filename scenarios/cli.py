@@ -38,7 +38,8 @@ def _commands(show_version: bool = typer.Option(
 # modules that add commands to ``app`` when imported
 COMMAND_MODULES = ("scenarios.testrig_command", "scenarios.drive_command",
                    "scenarios.run_command", "scenarios.route_command", "scenarios.list_command",
-                   "scenarios.check_command", "scenarios.sweep_command")
+                   "scenarios.check_command", "scenarios.sweep_command",
+                   "scenarios.diagnose_command")
 
 
 def _load_commands() -> None:

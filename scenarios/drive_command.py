@@ -60,8 +60,11 @@ def scenario_text(data: Any) -> str:
     return stream.getvalue()
 
 
-def read_drive_scenario(file: str | Path) -> dict[str, Any]:
+def read_drive_scenario(file: str | Path, *, track: bool = True) -> dict[str, Any]:
     """Read and validate a drive scenario and every file it names, without building anything.
+
+    ``track=False`` reads a scenario whose track is optional (``parrt diagnose`` drives the
+    recorded path); ``track`` is then None when the file names none.
 
     Returns
     -------
@@ -82,7 +85,8 @@ def read_drive_scenario(file: str | Path) -> dict[str, Any]:
     file = Path(file)
     data = load_yaml(file)
     check_keys(data, SCENARIO_KEYS, file=file, section="",
-               required=("vehicle", "track", "driver", "simulation"))
+               required=("vehicle", "track", "driver", "simulation") if track
+               else ("vehicle", "driver", "simulation"))
     given = [k for k in ("tyre", "tyre_table") if k in data]
     if len(given) != 1:
         raise InputError("give the tyre as exactly one of 'tyre' and 'tyre_table'", file=file,
@@ -90,7 +94,7 @@ def read_drive_scenario(file: str | Path) -> dict[str, Any]:
                          expected="tyre: TYRE.yaml or tyre_table: tyre_table.nc")
     out: dict[str, Any] = {
         "vehicle": load_vehicle(_path(data, "vehicle", file)),
-        "track": load_track(_path(data, "track", file)),
+        "track": load_track(_path(data, "track", file)) if "track" in data else None,
         "driver": DriverParameters.from_dict(data["driver"], file=file),
         "settings": SimulationSettings.from_dict(data["simulation"], file=file),
         "tyre_file": None, "table_file": None, "data": data,
@@ -106,8 +110,8 @@ def read_drive_scenario(file: str | Path) -> dict[str, Any]:
 
 
 def load_drive_scenario(file: str | Path, *, workers: int = 1,
-                        progress: Callable[[str, int, int], None] | None = None
-                        ) -> dict[str, Any]:
+                        progress: Callable[[str, int, int], None] | None = None,
+                        track: bool = True) -> dict[str, Any]:
     """Read and validate a drive scenario (:func:`read_drive_scenario`), then build its tyre
     table (test rig, cached) or read the one it names; returns its validated pieces.
 
@@ -120,7 +124,7 @@ def load_drive_scenario(file: str | Path, *, workers: int = 1,
     """
     from vehicle.tyre import TableTyre
 
-    read = read_drive_scenario(file)
+    read = read_drive_scenario(file, track=track)
     if read["table_file"] is not None:
         import xarray as xr
 

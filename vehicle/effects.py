@@ -17,9 +17,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from parrt.inputs import InputError
-from parrt.parameters import Parameter
-from parrt.registry import Registry
+from toolbox.inputs import InputError
+from toolbox.parameter import Parameter
+from toolbox.registry import Registry
 from vehicle import kernels as vk
 
 WHEELS = ("LF", "RF", "LR", "RR")
@@ -117,8 +117,8 @@ class AppliedEffect:
         if self.option:
             text += f" on wheel {self.option}"
         if e.local and self.sections:
-            text += " on section" + ("s " if len(self.sections) > 1 else " ") \
-                + ", ".join(str(s) for s in self.sections)
+            text += " on road cell" + ("s " if len(self.sections) > 1 else " ") \
+                + f"{min(self.sections)}-{max(self.sections)}"
         return text
 
 
@@ -151,7 +151,7 @@ EFFECTS.register("none")(Effect(
             Parameter("lift_area_rear", "m2", 0.0, 5.0, "downforce area -C_L A of the rear "
                       "axle", "Katz (1995), ch. 6")),
            {"lift_area_front": 0.0, "lift_area_rear": 0.0},
-           shows_in=("wheel_fz", "steer", "ax", "drive_force"))
+           shows_in=("Fz", "ay", "yaw_rate", "ax", "pedal_force", "vx"))
 def _downforce(vp, road, values, sections, option):
     vp[vk.VP_LIFT_F] = values["lift_area_front"]
     vp[vk.VP_LIFT_R] = values["lift_area_rear"]
@@ -162,7 +162,7 @@ def _downforce(vp, road, values, sections, option):
            "the engine or brakes must work against but which an accelerometer does not read.",
            _GILLESPIE + ", ch. 2 (grade resistance); public roads up to about 0.12 rad",
            (Parameter("grade", "rad", -0.2, 0.2, "road grade, uphill positive", _GILLESPIE),),
-           {"grade": 0.0}, shows_in=("ax", "drive_force", "throttle", "brake"), local=True)
+           {"grade": 0.0}, shows_in=("pedal_force", "ax", "vx"), local=True)
 def _grade(vp, road, values, sections, option):
     road[list(sections), vk.R_GRADE] = values["grade"]
 
@@ -175,7 +175,7 @@ def _grade(vp, road, values, sections, option):
            "0.3 rad",
            (Parameter("bank", "rad", -0.3, 0.3, "bank angle, positive when the road falls to "
                       "the car's left", _GILLESPIE),),
-           {"bank": 0.0}, shows_in=("ay", "steer", "vy"), local=True)
+           {"bank": 0.0}, shows_in=("ay", "yaw_rate", "steer", "vy"), local=True)
 def _bank(vp, road, values, sections, option):
     road[list(sections), vk.R_BANK] = values["bank"]
 
@@ -187,7 +187,7 @@ def _bank(vp, road, values, sections, option):
            _PACEJKA + ", sec. 4.3.2 (similarity method); wet asphalt about 0.6-0.8 of dry",
            (Parameter("friction_factor", "1", 0.2, 1.5, "peak friction of the road against "
                       "the table's", _PACEJKA),),
-           {"friction_factor": 1.0}, shows_in=("steer", "vy", "ay", "yaw_rate", "ax"),
+           {"friction_factor": 1.0}, shows_in=("ay", "yaw_rate", "vy", "steer", "ax"),
            local=True)
 def _friction(vp, road, values, sections, option):
     road[list(sections), vk.R_MU] = values["friction_factor"]
@@ -199,7 +199,7 @@ def _friction(vp, road, values, sections, option):
            _GILLESPIE + ", ch. 4: f_r = 0.01 (1 + V / 160 km/h) for car tyres, k about 0.02 s/m",
            (Parameter("speed_coefficient", "s m-1", 0.0, 0.08, "relative rise of the rolling "
                       "resistance per m/s", _GILLESPIE),),
-           {"speed_coefficient": 0.0}, shows_in=("drive_force", "throttle", "ax"))
+           {"speed_coefficient": 0.0}, shows_in=("pedal_force", "ax", "vx"))
 def _rolling(vp, road, values, sections, option):
     vp[vk.VP_RR_SPEED] = values["speed_coefficient"]
 
@@ -211,7 +211,8 @@ def _rolling(vp, road, values, sections, option):
            "wheel 0.01 rad",
            (Parameter("toe_offset", "rad", -0.02, 0.02, "toe-in added to one wheel",
                       _GILLESPIE),),
-           {"toe_offset": 0.0}, shows_in=("steer", "vy", "wheel_fy"), options=WHEELS)
+           {"toe_offset": 0.0}, shows_in=("yaw_rate", "ay", "vy", "steer", "Fy"),
+           options=WHEELS)
 def _toe(vp, road, values, sections, option):
     vp[vk.VP_TOE0 + WHEELS.index(option)] = values["toe_offset"]
 
@@ -223,7 +224,7 @@ def _toe(vp, road, values, sections, option):
            _GILLESPIE + ", ch. 8 (steering system compliance); 0.2-1 deg per kN",
            (Parameter("compliance", "rad N-1", 0.0, 3e-5, "road-wheel steer lost per newton of "
                       "front lateral force", _GILLESPIE),),
-           {"compliance": 0.0}, shows_in=("steer",))
+           {"compliance": 0.0}, shows_in=("yaw_rate", "ay", "steer"))
 def _compliance(vp, road, values, sections, option):
     vp[vk.VP_STEER_COMP] = values["compliance"]
 
