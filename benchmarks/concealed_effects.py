@@ -104,8 +104,10 @@ def main(argv: list[str] | None = None) -> int:
     start = time.perf_counter()
     truths = {}
     with tempfile.TemporaryDirectory() as folder:
+        effects = names[1:]
         for i in range(args.n):
-            effect = names[i % len(names)]
+            # one recording in four holds no effect: false alarms are counted on those
+            effect = None if i % 4 == 3 else effects[(i - i // 4) % len(effects)]
             rec, truth = generate(car, rng, effect, noise=args.noise)
             path = str(Path(folder) / f"recording_{i:03d}.nc")
             rec.to_netcdf(path)
@@ -122,6 +124,11 @@ def main(argv: list[str] | None = None) -> int:
         truth = truths[r["path"]]
         true_name = truth.effect.name if truth.effect else "none"
         said = r["mechanism"] or ("unexplained" if r["outcome"] == "unexplained" else "none")
+        print(f"{Path(r['path']).stem}: concealed {true_name} "
+              f"({truth.effect.describe() if truth.effect else '-'}, {truth.size}, acts on "
+              f"{[(round(a), round(b)) for a, b in truth.spans]}); diagnosed {said} "
+              f"{[(round(a), round(b)) for a, b in r['locations']]} error "
+              f"{r['before']:.2f} -> {r['after']:.2f}; {r['wall']:.0f} s")
         confusion[true_name][said if said in confusion[true_name] else "unexplained"] += 1
         hit = said == true_name
         correct += hit

@@ -62,8 +62,8 @@ class Truth:
 
 
 def random_track(rng: np.random.Generator, name: str = "generated") -> Track:
-    """A handling route: straights with speed changes, left and right curves at 2-7 m/s2, and
-    now and then a lane change; about 1-1.5 km."""
+    """A handling route: straights with speed changes (12-40 m/s), left and right curves at
+    2-7 m/s2, and now and then a lane change; about 1-1.5 km."""
     sections: list[Section] = []
     speed = float(rng.uniform(14.0, 22.0))
     n = int(rng.integers(6, 9))
@@ -71,7 +71,7 @@ def random_track(rng: np.random.Generator, name: str = "generated") -> Track:
         label = f"G{i + 1}"
         kind = rng.choice(["straight", "curve", "curve", "lane"]) if i > 0 else "straight"
         if kind == "straight":
-            end = float(np.clip(speed + rng.uniform(-6.0, 8.0), 12.0, 34.0))
+            end = float(np.clip(speed + rng.uniform(-6.0, 10.0), 12.0, 40.0))
             length = float(rng.uniform(120.0, 260.0))
             sections.append(Section(label, "straight", length, speed, end))
         elif kind == "curve":
@@ -248,7 +248,8 @@ def effect_spans(clean: DriveRun, with_effect: DriveRun, noise: float,
 
 def generate(car: Car, rng: np.random.Generator, effect: str | None, *, noise: float,
              spread: float = 0.1, large: bool | None = None, track: Track | None = None,
-             with_vy: bool | None = None) -> tuple[Recording, Truth]:
+             with_vy: bool | None = None, concealed: AppliedEffect | None = None
+             ) -> tuple[Recording, Truth]:
     """One recording with one concealed effect (or none, ``effect=None``) and its truth.
 
     Parameters
@@ -264,13 +265,16 @@ def generate(car: Car, rng: np.random.Generator, effect: str | None, *, noise: f
         Sensor noise as a fraction of each channel's standard deviation.
     large
         Effect value from the upper half of its range (default: drawn).
+    concealed
+        The effect with its values given (instead of ``effect`` drawn from its range).
     """
     track = track or random_track(rng)
     factors = true_factors(rng, spread)
     true_car = apply(car, factors)
     path = sample(track, 0.5)
     large = bool(rng.uniform() < 0.5) if large is None else large
-    applied = None if effect is None else sample_effect(effect, rng, path, large)
+    applied = concealed if concealed is not None else (
+        None if effect is None else sample_effect(effect, rng, path, large))
     clean = drive_track(true_car, track)
     result = drive_track(true_car, track, [applied] if applied else [])
     logged = list(LOGGED) + (["vy"] if (with_vy if with_vy is not None

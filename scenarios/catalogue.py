@@ -20,6 +20,7 @@ def registries() -> dict[str, object]:
     from parrt.wear import WEAR_LAWS
     from scenarios.run_modes import COUPLING
     from tracks.sections import SECTION_KINDS
+    from vehicle.effects import EFFECTS
     from wearmaps.mileage import PROFILE_FEEDBACK
 
     return {
@@ -29,6 +30,7 @@ def registries() -> dict[str, object]:
         "run scenario, coupling": COUPLING,
         "run scenario, mileage.profile_feedback": PROFILE_FEEDBACK,
         "track file, sections[].kind": SECTION_KINDS,
+        "parrt diagnose --effects (effects beyond the nominal car)": EFFECTS,
     }
 
 
@@ -92,6 +94,16 @@ def parameter_reference() -> str:
     out += ["## Drive scenario, `driver:` and `simulation:`", "",
             "### `driver:`", "", *_table(DRIVER_PARAMETERS), "",
             "### `simulation:`", "", *_table(SIMULATION_PARAMETERS), ""]
+    from diagnose.calibration import CALIBRATED
+    from vehicle.effects import EFFECTS
+
+    out += ["## Diagnosis (`parrt diagnose`, docs/diagnose.md)", "",
+            "### Calibration factors (on the nominal vehicle file and tyre table)", "",
+            *_table(CALIBRATED), "", "### Effects beyond the nominal car", ""]
+    for name, effect in EFFECTS.items():
+        out += [f"**`{name}`**: {effect.physics} Source: {effect.source}.", ""]
+        if effect.parameters:
+            out += [*_table(effect.parameters), ""]
     return "\n".join(out)
 
 

@@ -159,7 +159,8 @@ def _downforce(vp, road, values, sections, option):
 
 @_register("road_grade",
            "A climbing or falling road: gravity's component g sin(grade) along the path, which "
-           "the engine or brakes must work against but which an accelerometer does not read.",
+           "the engine or brakes work against, so the accelerometer reads g sin(grade) more "
+           "than the speed's rate of change.",
            _GILLESPIE + ", ch. 2 (grade resistance); public roads up to about 0.12 rad",
            (Parameter("grade", "rad", -0.2, 0.2, "road grade, uphill positive", _GILLESPIE),),
            {"grade": 0.0}, shows_in=("pedal_force", "ax", "vx"), local=True)
@@ -169,8 +170,8 @@ def _grade(vp, road, values, sections, option):
 
 @_register("road_bank",
            "A road tilted across the path (bank or crossfall): gravity's component g sin(bank) "
-           "sideways, which the tyres need not provide in a turn banked into it and which an "
-           "accelerometer does not read.",
+           "sideways, which the tyres need not provide in a turn banked into it, so the "
+           "accelerometer reads less than the turn's v^2/R.",
            _GILLESPIE + ", ch. 6 (banked turns); crossfall 0.02-0.05 rad, banked curves to "
            "0.3 rad",
            (Parameter("bank", "rad", -0.3, 0.3, "bank angle, positive when the road falls to "

@@ -383,8 +383,9 @@ def chassis_forces(state, vp, wq, acc):
     drag = 0.5 * vp[VP_RHO] * vp[VP_CDA] * state[S_U] * abs(state[S_U])
     ax = (sum_fx - drag) / vp[VP_M]
     ay = sum_fy / vp[VP_M]
-    # ax, ay: what an accelerometer reads (specific force); the road's grade and bank add
-    # gravity's component along it to the motion, which an accelerometer does not see
+    # ax, ay: what an accelerometer reads (specific force: the tyres' and the air's forces);
+    # the road's grade and bank add gravity's component along it to the motion, which the
+    # accelerometer then reads as the difference with the velocities' rates
     acc[A_AX] = ax
     acc[A_AY] = ay
     acc[A_UD] = ax - vp[VP_G] * np.sin(vp[VP_GRADE]) + state[S_V] * state[S_R]

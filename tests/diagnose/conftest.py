@@ -17,3 +17,21 @@ def write_csv(tmp_path: Path):
         return path
 
     return write
+
+
+@pytest.fixture(scope="session")
+def car():
+    """The default car on the synthetic test table (tests/vehicle/synthetic_table.py)."""
+    from diagnose.replay import Car
+    from tests.vehicle.synthetic_table import make_table
+    from toolbox.inputs import load_yaml
+    from vehicle.driver import DriverParameters, SimulationSettings
+    from vehicle.parameters import load_vehicle
+    from vehicle.tyre import TableTyre
+
+    root = Path(__file__).resolve().parents[2]
+    scenario = load_yaml(root / "scenarios" / "vehicles" / "ideal_track_drive.yaml")
+    return Car(load_vehicle(root / "scenarios" / "vehicles" / "peugeot_406_hdi_loaded.yaml"),
+               TableTyre.from_dataset(make_table(), source="synthetic test table"),
+               DriverParameters.from_dict(scenario["driver"]),
+               SimulationSettings.from_dict(scenario["simulation"]))

@@ -151,7 +151,7 @@ def vehicle_forces(state, t_axle, t_brake, vp, table, tyre_forces=None, spin_slo
     ax = (fxb.sum() - drag) / vp[vk.VP_M]
     ay = fyb.sum() / vp[vk.VP_M]
     acc[vk.A_AX], acc[vk.A_AY] = ax, ay
-    # the motion feels gravity along a graded or banked road, the accelerometer does not
+    # the motion feels gravity along a graded or banked road; the accelerometer reads ax, ay
     acc[vk.A_UD] = ax + state[vk.S_V] * state[vk.S_R] - vp[vk.VP_G] * np.sin(vp[vk.VP_GRADE])
     acc[vk.A_VD] = ay - state[vk.S_U] * state[vk.S_R] + vp[vk.VP_G] * np.sin(vp[vk.VP_BANK])
     acc[vk.A_RD] = (mz + x * fyb - y * fxb).sum() / vp[vk.VP_IZZ]

@@ -1,0 +1,102 @@
+"""The diagnosis end to end on short generated recordings: a concealed effect is named with its
+value and place, a recording of the nominal physics is called consistent, and an effect the
+catalogue lacks (a sensor gain, a sensor delay) is called unexplained, with what it follows.
+
+The recordings are short and the catalogue is narrowed so that each test runs in seconds;
+``benchmarks/concealed_effects.py`` runs the whole catalogue on 40 recordings."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from diagnose.diagnosis import diagnose
+from diagnose.recording import Recording
+from diagnose.synthetic import generate
+from tracks import Section, Track
+from vehicle.effects import AppliedEffect
+
+NARROW = ["toe_misalignment", "road_grade", "tyre_growth"]
+
+
+def _track() -> Track:
+    return Track("short route", (
+        Section("A", "straight", 120.0, 16.0, 22.0),
+        Section("B", "curve", 150.0, 22.0, 22.0, radius=110.0, direction=1),
+        Section("C", "straight", 150.0, 22.0, 22.0),
+        Section("D", "curve", 120.0, 22.0, 20.0, radius=90.0, direction=-1),
+        Section("E", "straight", 100.0, 20.0, 20.0),
+        Section("F", "straight", 85.0, 20.0, 0.0)), transition_length=20.0)
+
+
+def _record(car, concealed, seed):
+    rng = np.random.default_rng(seed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return generate(car, rng, None, noise=0.02, track=_track(), with_vy=False,
+                        concealed=concealed)
+
+
+def test_a_misaligned_wheel_is_named_with_its_toe(car):
+    rec, truth = _record(car, AppliedEffect("toe_misalignment", {"toe_offset": 0.005},
+                                            option="LR"), 11)
+    d = diagnose(rec, car, effects=NARROW)
+    assert d.outcome == "explained" and d.mechanism == "toe_misalignment"
+    (key, value), = d.parameters.items()
+    # a toe-in of one rear wheel and a toe-out of the other front wheel steer the car alike;
+    # the size is what the residual fixes
+    assert abs(value["value"]) == pytest.approx(0.005, rel=0.35)
+    assert d.heldout_error_after < 0.5 * d.heldout_error_before
+
+
+def test_a_grade_is_named_where_it_climbs(car):
+    rec, truth = _record(car, AppliedEffect("road_grade", {"grade": 0.06}, (2,)), 12)
+    d = diagnose(rec, car, effects=NARROW)
+    assert d.mechanism == "road_grade"
+    (key, value), = [(k, v) for k, v in d.parameters.items() if abs(v["value"]) > 0.02]
+    assert value["value"] == pytest.approx(0.06, rel=0.25)
+    start = sum(s.length for s in _track().sections[:2])  # section C, on the path [m]
+    assert value["s_from_m"] < start + 150.0 and value["s_to_m"] > start
+
+
+def test_the_nominal_physics_is_consistent(car):
+    rec, _ = _record(car, None, 13)
+    d = diagnose(rec, car, effects=NARROW)
+    assert d.outcome == "consistent" and d.mechanism is None
+
+
+def _with(rec: Recording, change) -> Recording:
+    ds = rec.dataset.copy(deep=True)
+    change(ds)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return Recording(ds, source="modified recording")
+
+
+def test_a_sensor_gain_is_not_forced_into_a_mechanism(car):
+    rec, _ = _record(car, None, 14)
+
+    def gain(ds: xr.Dataset) -> None:
+        ds["ay"] = ds["ay"] * 1.12
+
+    d = diagnose(_with(rec, gain), car, effects=NARROW)
+    assert d.mechanism is None and d.outcome == "unexplained"
+    assert "ay" in d.mismatching
+    assert any(t["series"] == "ay" for t in d.features)
+
+
+def test_a_sensor_delay_is_not_forced_into_a_mechanism(car):
+    rec, _ = _record(car, None, 15)
+
+    def delay(ds: xr.Dataset) -> None:
+        t = ds["time"].values
+        ds["yaw_rate"] = ("time", np.interp(t - 0.15, t, ds["yaw_rate"].values),
+                          ds["yaw_rate"].attrs)
+
+    d = diagnose(_with(rec, delay), car, effects=NARROW)
+    assert d.mechanism is None and d.outcome == "unexplained"
+    assert "yaw_rate" in d.mismatching
+    assert any(t["series"] == "yaw_rate" and "d(" in t["feature"] for t in d.features)
