@@ -24,8 +24,10 @@ from tracks import Section, Track
 from vehicle import kernels as vk
 from vehicle.effects import EFFECTS, AppliedEffect
 from vehicle.path import SampledPath, sample
-from vehicle.simulation import DriveRun, prepare, run
+from vehicle.simulation import DriveRun, RunError, prepare, run
 
+#: Routes drawn at most for one recording before giving up.
+ATTEMPTS = 8
 #: Channels a generated recording holds (vy only when the logger has an optical sensor).
 LOGGED = ("position_x", "position_y", "vx", "ax", "ay", "yaw_rate", "steer", "throttle",
           "brake", "wheel_speed")
@@ -78,8 +80,8 @@ def random_track(rng: np.random.Generator, name: str = "generated") -> Track:
             ay = float(rng.uniform(2.0, 7.0))
             radius = float(np.clip(speed ** 2 / ay, 35.0, 400.0))
             angle = float(rng.uniform(0.6, 2.2))
-            sections.append(Section(label, "curve", radius * angle, speed, speed, radius=radius,
-                                    direction=int(rng.choice([-1, 1]))))
+            sections.append(Section(label, "curve", max(radius * angle, 60.0), speed, speed,
+                                    radius=radius, direction=int(rng.choice([-1, 1]))))
             end = speed
         else:
             length = float(rng.uniform(70.0, 110.0))
@@ -268,15 +270,24 @@ def generate(car: Car, rng: np.random.Generator, effect: str | None, *, noise: f
     concealed
         The effect with its values given (instead of ``effect`` drawn from its range).
     """
-    track = track or random_track(rng)
-    factors = true_factors(rng, spread)
-    true_car = apply(car, factors)
-    path = sample(track, 0.5)
+    given = track
     large = bool(rng.uniform() < 0.5) if large is None else large
-    applied = concealed if concealed is not None else (
-        None if effect is None else sample_effect(effect, rng, path, large))
-    clean = drive_track(true_car, track)
-    result = drive_track(true_car, track, [applied] if applied else [])
+    for attempt in range(ATTEMPTS):
+        # a drawn route the driver cannot keep to (a slippery curve taken fast) is drawn anew:
+        # a recording of a car off the road is not what the catalogue is for
+        track = given or random_track(rng)
+        factors = true_factors(rng, spread)
+        true_car = apply(car, factors)
+        path = sample(track, 0.5)
+        applied = concealed if concealed is not None else (
+            None if effect is None else sample_effect(effect, rng, path, large))
+        try:
+            clean = drive_track(true_car, track)
+            result = drive_track(true_car, track, [applied] if applied else [])
+            break
+        except RunError:
+            if given is not None or attempt == ATTEMPTS - 1:
+                raise
     logged = list(LOGGED) + (["vy"] if (with_vy if with_vy is not None
                                        else rng.uniform() < 0.3) else [])
     spans = [] if applied is None else effect_spans(
