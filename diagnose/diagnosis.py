@@ -23,6 +23,7 @@ import numpy as np
 from diagnose import compare
 from diagnose.calibration import CALIBRATED, Calibration, apply, calibrate
 from diagnose.features import Term, sparse_terms
+from diagnose.floor import replay_floor
 from diagnose.hypotheses import (
     Candidate,
     Evaluator,
@@ -40,7 +41,7 @@ from vehicle.effects import EFFECTS, AppliedEffect
 #: A series mismatches when its held-out mean squared smoothed normalised residual exceeds
 #: this (1 is the noise) ...
 MISMATCH = 10.0
-#: ... and exceeds the floor a correct model leaves (:func:`diagnose.compare.replay_floor`)
+#: ... and exceeds the floor a correct model leaves (:func:`diagnose.floor.replay_floor`)
 #: by this factor.
 FLOOR_FACTOR = 3.0
 #: A hypothesis explains the mismatch when it cuts the held-out error by at least this share.
@@ -270,7 +271,7 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     comp = compare.with_replay_noise(comp, comp.recorded + baseline.values * comp.noise)
     ev.comparison = comp
     baseline = ev.residual()
-    floor = compare.replay_floor(rec, comp, ev.last_run, ev.car)
+    floor = replay_floor(rec, comp, ev.last_run, ev.car)
     ev.evaluations += 2
     raw0 = heldout_energy(comp, baseline)
     # what stands above the floor a correct model would leave is the mismatch

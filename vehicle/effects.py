@@ -20,7 +20,7 @@ import numpy as np
 from toolbox.inputs import InputError
 from toolbox.parameter import Parameter
 from toolbox.registry import Registry
-from vehicle import kernels as vk
+from vehicle import slots as vk
 
 WHEELS = ("LF", "RF", "LR", "RR")
 

@@ -32,21 +32,25 @@ from numba import njit
  VP_VLOW, VP_HRA) = range(46)
 VP_FZ0 = 46  # 4 static tyre loads
 VP_F0 = 50  # 4 static suspension forces
-# effects beyond the nominal car (vehicle.effects): each is neutral at its packed default
-VP_LIFT_F, VP_LIFT_R = 54, 55  # downforce areas -C_L A of the front and rear axle [m2]
-VP_RR_SPEED = 56  # relative rise of the rolling resistance per unit speed [s/m]
-VP_TOE0 = 57  # 4 toe-in offsets of single wheels (misalignment) [rad]
-VP_STEER_COMP = 61  # road-wheel steer lost per newton of front lateral force [rad/N]
-VP_RELAX = 62  # factor on the table's relaxation lengths [-] (1: the table's)
-VP_GROWTH = 63  # rolling-radius growth per squared contact speed [s2/m2]
-# the road under the car, written each step by run_steps from its road table
-VP_GRADE, VP_BANK, VP_MU = 64, 65, 66  # grade [rad, uphill +], bank [rad, falls to the left +],
-# friction factor of the road against the table's [-]
-N_VP = 67
-
-# ---- road table: one row per path section (grade, bank, friction factor) -----------------
-R_GRADE, R_BANK, R_MU = range(3)
-N_ROAD = 3
+# effects beyond the nominal car and the road table: vehicle.slots (no numba, so that the
+# effects' registry can be listed without compiling anything)
+from vehicle.slots import (  # noqa: E402, F401 (N_VP, N_ROAD re-exported)
+    N_ROAD,
+    N_VP,
+    R_BANK,
+    R_GRADE,
+    R_MU,
+    VP_BANK,
+    VP_GRADE,
+    VP_GROWTH,
+    VP_LIFT_F,
+    VP_LIFT_R,
+    VP_MU,
+    VP_RELAX,
+    VP_RR_SPEED,
+    VP_STEER_COMP,
+    VP_TOE0,
+)
 
 # ---- packed driver parameters (vehicle.driver.pack) ----------------------------------------
 (DP_PREVIEW_TIME, DP_PREVIEW_MIN, DP_HANDLING, DP_STEER_LAG, DP_SPEED_GAIN,

@@ -100,3 +100,40 @@ def test_a_sensor_delay_is_not_forced_into_a_mechanism(car):
     assert d.mechanism is None and d.outcome == "unexplained"
     assert "yaw_rate" in d.mismatching
     assert any(t["series"] == "yaw_rate" and "d(" in t["feature"] for t in d.features)
+
+
+def test_an_effect_outside_the_catalogue_is_not_forced_into_it(car):
+    """A grade concealed, and the catalogue without grades: no other effect takes its place."""
+    rec, _ = _record(car, AppliedEffect("road_grade", {"grade": 0.06}, (2,)), 16)
+    d = diagnose(rec, car, effects=["toe_misalignment", "tyre_growth"])
+    assert d.mechanism is None and d.outcome == "unexplained"
+    assert {"pedal_force", "ax"} & set(d.mismatching)
+
+
+def _subset(rec: Recording, keep: list[str], every: int) -> Recording:
+    ds = rec.dataset[keep].isel(time=slice(None, None, every))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return Recording(ds, source="partial log")
+
+
+def test_a_log_with_some_channels_at_25_hz_is_diagnosed(car):
+    """A race-car style log without pedals or wheel speeds, at 25 Hz: replayed on steer and
+    speed, the misaligned wheel still found."""
+    rec, _ = _record(car, AppliedEffect("toe_misalignment", {"toe_offset": 0.006},
+                                        option="RF"), 17)
+    partial = _subset(rec, ["position_x", "position_y", "vx", "ax", "ay", "yaw_rate",
+                            "steer"], 2)
+    d = diagnose(partial, car, effects=["toe_misalignment", "road_bank"])
+    assert d.replay.mode == "inputs" and "pedal_force" not in d.comparison.keys
+    assert d.mechanism == "toe_misalignment"
+
+
+def test_a_log_without_steer_is_replayed_on_its_path(car):
+    rec, _ = _record(car, None, 18)
+    partial = _subset(rec, ["position_x", "position_y", "vx", "ay", "yaw_rate",
+                            "wheel_speed"], 1)
+    d = diagnose(partial, car, effects=["tyre_growth"])
+    assert d.replay.mode == "path"
+    assert d.outcome in ("consistent", "unexplained", "explained")
+    assert np.isfinite(d.heldout_error_before)
