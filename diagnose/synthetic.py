@@ -18,6 +18,7 @@ import xarray as xr
 
 from diagnose.calibration import CALIBRATED, apply
 from diagnose.channels import WHEELS, spec
+from diagnose.compare import JUDGING_WINDOW
 from diagnose.recording import Recording
 from diagnose.replay import Car
 from tracks import Section, Track
@@ -210,8 +211,13 @@ def log(result: DriveRun, rng: np.random.Generator, *, noise: float, rate: float
 
 def effect_spans(clean: DriveRun, with_effect: DriveRun, noise: float,
                  channels: Sequence[str]) -> list[tuple[float, float]]:
-    """Stretches of path where ``with_effect`` departs from ``clean`` by more than twice the
-    noise on one of ``channels`` (smoothed over 1 s), merged across gaps under 20 m."""
+    """Stretches of path where ``with_effect`` departs from ``clean`` on one of ``channels``
+    by more than twice the logger's noise averaged over the diagnosis' judging window (what a
+    diagnosis can see), merged across gaps under 20 m.
+
+    The noise is ``noise`` times the channel's standard deviation per sample at 50 Hz; a
+    Gaussian window of ``JUDGING_WINDOW`` divides its standard deviation by
+    ``sqrt(2 sqrt(pi) w)``, ``w`` the window in samples."""
     from diagnose.replay import simulated_channels
 
     s = clean.record[:, vk.C_S]
@@ -222,13 +228,15 @@ def effect_spans(clean: DriveRun, with_effect: DriveRun, noise: float,
     flagged = np.zeros(grid.size, dtype=bool)
     for name in channels:
         x, y = np.atleast_2d(a[name].T).T, np.atleast_2d(b[name].T).T
-        rms = np.sqrt(np.nanmean(x ** 2))
+        spread = float(np.nanstd(x))
         diff = np.abs(y - x)
         if diff.ndim > 1:
             diff = np.nanmax(diff, axis=1)
         kernel = np.ones(15) / 15.0
         smooth = np.convolve(np.nan_to_num(diff), kernel, mode="same")
-        flagged |= smooth > 2.0 * max(noise, 0.005) * rms
+        averaged = max(noise, 0.005) * spread / np.sqrt(
+            2.0 * np.sqrt(np.pi) * JUDGING_WINDOW * 50.0)
+        flagged |= smooth > 2.0 * averaged
     spans: list[tuple[float, float]] = []
     start = None
     for i, f in enumerate(flagged):
