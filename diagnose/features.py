@@ -3,9 +3,9 @@
 When no effect of the catalogue explains a mismatch, naming one anyway would mislead. Instead
 each mismatching series' residual is regressed on a library of candidate terms built from the
 recording (speed and its square, the accelerations, yaw rate, steer, the series itself, which a
-gain error follows, and its rate, which a delay follows), by sequentially thresholded least
-squares (Brunton, Proctor and Kutz 2016, PNAS 113, 3932: the SINDy regression), which keeps the
-few terms that carry the residual and drops the rest.
+gain error follows, and its rate, which a delay follows), by orthogonal matching pursuit (Pati,
+Rezaiifar and Krishnaprasad 1993), which takes the few terms that carry the residual one by
+one and stops when the next adds little.
 """
 
 from __future__ import annotations
@@ -18,10 +18,10 @@ from scipy.ndimage import gaussian_filter1d
 
 from diagnose.compare import Comparison, Residual
 
-#: Terms whose standardised coefficient falls below this share of the largest are dropped.
-THRESHOLD = 0.1
-#: Terms reported per series at most.
+#: Terms taken per series at most.
 MAX_TERMS = 3
+#: A term is taken only when it explains at least this share more of the residual's variance.
+MIN_GAIN = 0.05
 
 
 @dataclass(frozen=True)
@@ -37,7 +37,7 @@ class Term:
     coefficient : float
         Residual per unit of the feature [series unit per feature unit].
     share : float
-        Share of the series' residual variance the term explains alone.
+        Share of the series' residual variance the term adds to those taken before it.
     """
 
     series: str
@@ -83,23 +83,39 @@ def library(comp: Comparison) -> tuple[list[str], np.ndarray]:
     return names, np.stack(columns, axis=1)
 
 
-def stlsq(x: np.ndarray, y: np.ndarray, threshold: float = THRESHOLD,
-          iterations: int = 10) -> np.ndarray:
-    """Sequentially thresholded least squares of ``y`` on standardised columns of ``x``.
+def pursuit(x: np.ndarray, y: np.ndarray, *, max_terms: int = MAX_TERMS,
+            min_gain: float = MIN_GAIN) -> list[tuple[int, float]]:
+    """Orthogonal matching pursuit of ``y`` on the columns of ``x`` (centred).
 
-    Returns the coefficients on the standardised columns (zero where dropped).
+    Each step takes the column most correlated with what is left of ``y``, refits ``y`` on
+    every column taken so far, and stops when the share of ``y``'s variance explained grows by
+    less than ``min_gain``. Returns ``(column, share gained)`` in the order taken; collinear
+    candidates (ay and v r) do not split a term between them as a joint least squares would.
     """
-    coef = np.linalg.lstsq(x, y, rcond=None)[0]
-    for _ in range(iterations):
-        big = np.abs(coef) >= threshold * np.max(np.abs(coef))
-        new = np.zeros_like(coef)
-        if big.any():
-            new[big] = np.linalg.lstsq(x[:, big], y, rcond=None)[0]
-        if np.array_equal(new != 0, coef != 0):
-            coef = new
+    yc = y - y.mean()
+    xc = x - x.mean(axis=0)
+    norms = np.linalg.norm(xc, axis=0)
+    total = float(yc @ yc) or 1.0
+    chosen: list[int] = []
+    out: list[tuple[int, float]] = []
+    explained = 0.0
+    rest = yc.copy()
+    for _ in range(max_terms):
+        score = np.abs(xc.T @ rest) / np.where(norms > 0, norms, np.inf)
+        score[chosen] = -1.0
+        best = int(np.argmax(score))
+        if score[best] <= 0.0:
             break
-        coef = new
-    return coef
+        trial = chosen + [best]
+        coef, *_ = np.linalg.lstsq(xc[:, trial], yc, rcond=None)
+        new_rest = yc - xc[:, trial] @ coef
+        share = 1.0 - float(new_rest @ new_rest) / total
+        if share - explained < min_gain:
+            break
+        chosen, rest = trial, new_rest
+        out.append((best, share - explained))
+        explained = share
+    return out
 
 
 def sparse_terms(comp: Comparison, res: Residual, keys: Sequence[int]) -> list[Term]:
@@ -108,27 +124,15 @@ def sparse_terms(comp: Comparison, res: Residual, keys: Sequence[int]) -> list[T
     use = comp.use & np.all(np.isfinite(features), axis=1)
     out: list[Term] = []
     for j in keys:
-        y = res.values[:, j] * comp.noise[j]
+        y = res.smooth[:, j] * comp.noise[j] / np.sqrt(
+            2.0 * np.sqrt(np.pi) * max(0.5 / float(np.median(np.diff(comp.time))), 1.0))
         ok = use & np.isfinite(y)
         if ok.sum() < 20:
             continue
-        yy = y[ok] - 0.0
-        x = features[ok]
-        scale = np.std(x, axis=0)
-        scale[0] = 1.0
-        live = scale > 0
-        xs = x[:, live] / scale[live]
-        coef = stlsq(xs, yy)
-        live_names = [n for n, keep in zip(names, live, strict=True) if keep]
-        total = float(np.sum((yy - yy.mean()) ** 2)) or 1.0
-        terms = []
-        for c, name, column, s in zip(coef, live_names, xs.T, scale[live], strict=True):
-            if c == 0.0 or name == "constant":
-                continue
-            fitted = c * (column - column.mean())
-            share = max(0.0, 1.0 - float(np.sum((yy - yy.mean() - fitted) ** 2)) / total)
-            terms.append(Term(comp.keys[j], name, float(c / s), share))
-        terms.sort(key=lambda t: t.share, reverse=True)
-        out += terms[:MAX_TERMS]
+        x = features[ok][:, 1:]  # the constant is taken out by centring
+        for column, share in pursuit(x, y[ok]):
+            xc = x[:, column] - x[:, column].mean()
+            coefficient = float(xc @ (y[ok] - y[ok].mean()) / (xc @ xc))
+            out.append(Term(comp.keys[j], names[column + 1], coefficient, share))
     out.sort(key=lambda t: t.share, reverse=True)
     return out
