@@ -282,27 +282,29 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     names = list(effects) if effects is not None else [n for n in EFFECTS.names()
                                                         if n != "none"]
     fits: list[Fit] = []
-    screened: list[tuple[float, Candidate]] = []
+    screened: list[tuple[float, Candidate, np.ndarray]] = []
     if mismatching:
         cands = [c for n in names for c in candidates(ev, baseline, EFFECTS.get(n))]
         # every candidate screened by a linearised fit, the most promising fitted in full
         for i, cand in enumerate(cands):
             if progress:
                 progress("hypotheses", i, len(cands) + FULL_FITS)
-            screened.append((screen(ev, baseline, cand), cand))
+            screened.append((*screen(ev, baseline, cand), cand))
         screened.sort(key=lambda x: -x[0])
         kept, seen = [], set()
-        for gain, cand in screened:
+        for gain, start, cand in screened:
             effect_name = cand.templates[0].name
             if effect_name not in seen and gain > 0.0:
                 seen.add(effect_name)
-                kept.append(cand)
+                kept.append((cand, start))
             if len(kept) == FULL_FITS:
                 break
-        for i, cand in enumerate(kept):
+        for i, (cand, start) in enumerate(kept):
             if progress:
                 progress("hypotheses", len(cands) + i, len(cands) + FULL_FITS)
-            fits.append(fit_candidate(ev, cand))
+            # from where the screening's linear fit puts it (an effect flat at neutral, as a
+            # road's grip below the limit, gives a least-squares start nowhere to go)
+            fits.append(fit_candidate(ev, cand, start=start))
         if progress:
             progress("hypotheses", len(cands) + FULL_FITS, len(cands) + FULL_FITS)
 

@@ -131,8 +131,8 @@ class Candidate:
                 for p in EFFECTS.get(t.name).parameters]
 
 
-def fit_candidate(ev: Evaluator, cand: Candidate, *, max_evaluations: int | None = None
-                  ) -> Fit:
+def fit_candidate(ev: Evaluator, cand: Candidate, *, max_evaluations: int | None = None,
+                  start: np.ndarray | None = None) -> Fit:
     """Least squares of the candidate's parameters on the fitting samples (normalised
     coordinates: -1, 0, 1 at the lower bound, the neutral value and the upper bound)."""
     free = cand.parameters()
@@ -156,7 +156,9 @@ def fit_candidate(ev: Evaluator, cand: Candidate, *, max_evaluations: int | None
     start_count = ev.evaluations
     n = len(free)
     u, err_u, cost, _ = fit_factors(objective, [f"{i}.{nm}" for i, nm in free],
-                                    -np.ones(n), np.ones(n), np.zeros(n), step=0.05,
+                                    -np.ones(n), np.ones(n),
+                                    np.zeros(n) if start is None else np.clip(start, -1, 1),
+                                    step=0.05,
                                     max_evaluations=max_evaluations or (4 + 3 * n))
     applied = build(u)
     res = last.get(tuple(np.round(u, 12)))
@@ -173,12 +175,24 @@ def fit_candidate(ev: Evaluator, cand: Candidate, *, max_evaluations: int | None
                ev.evaluations - start_count, n, res)
 
 
-def screen(ev: Evaluator, baseline: Residual, cand: Candidate, *, step: float = 0.15
-           ) -> float:
-    """Cost reduction on the fitting samples a linearised fit of ``cand`` predicts.
+def _probe_u(effect: Effect, name: str) -> float:
+    """The effect's typical value of ``name`` in the normalised coordinate (-1, 0, 1 at the
+    lower bound, neutral, upper bound)."""
+    p = effect.parameter(name)
+    neutral = effect.neutral[name]
+    value = effect.probe[name]
+    half = (p.upper - neutral) if value >= neutral else (neutral - p.lower)
+    return (value - neutral) / half
 
-    One replay per parameter, at ``step`` of its half-range from neutral, gives the Jacobian;
-    the Gauss-Newton step from neutral and the quadratic model give the predicted cost.
+
+def screen(ev: Evaluator, baseline: Residual, cand: Candidate) -> tuple[float, np.ndarray]:
+    """Cost reduction on the fitting samples a linearised fit of ``cand`` predicts, and the
+    parameters (normalised) it predicts.
+
+    One replay per parameter, at the effect's typical value (its ``probe``: an effect that only
+    shows near the tyres' limit, as a road's lower grip, would show nothing a small step away
+    from neutral), gives the secant Jacobian; the Gauss-Newton step from neutral and the
+    quadratic model give the predicted cost.
     """
     r0 = ev.train_vector(baseline)
     columns = []
@@ -190,6 +204,7 @@ def screen(ev: Evaluator, baseline: Residual, cand: Candidate, *, step: float = 
             values.append({p.name: e.neutral[p.name] for p in e.parameters})
         e = EFFECTS.get(cand.templates[i].name)
         p = e.parameter(name)
+        step = _probe_u(e, name)
         values[i][name] = _to_value(p, e.neutral[name], step)
         applied = [AppliedEffect(t.name, values[j], t.sections, t.option)
                    for j, t in enumerate(cand.templates)]
@@ -198,7 +213,7 @@ def screen(ev: Evaluator, baseline: Residual, cand: Candidate, *, step: float = 
     delta, *_ = np.linalg.lstsq(jac, -r0, rcond=None)
     delta = np.clip(delta, -1.0, 1.0)
     predicted = r0 + jac @ delta
-    return float(r0 @ r0 - predicted @ predicted)
+    return float(r0 @ r0 - predicted @ predicted), delta
 
 
 def candidates(ev: Evaluator, baseline: Residual, effect: Effect) -> list[Candidate]:

@@ -51,6 +51,9 @@ class Effect:
         toe), empty if none.
     shows_in : tuple of str
         Recorded channels (diagnose.channels names) it should move.
+    probe : dict
+        A typical value of each parameter, inside its realistic range (where a diagnosis
+        first looks).
     apply : callable
         ``apply(vp, road, values, sections, option)`` writes the effect into a packed vehicle
         and road table, in place.
@@ -65,6 +68,7 @@ class Effect:
     options: tuple[str, ...]
     shows_in: tuple[str, ...]
     apply: Callable[..., None] = field(repr=False)
+    probe: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "__doc__", self.physics)
@@ -123,11 +127,13 @@ class AppliedEffect:
 
 
 def _register(name: str, physics: str, source: str, parameters: Sequence[Parameter],
-              neutral: Mapping[str, float], *, shows_in: Sequence[str], local: bool = False,
-              options: Sequence[str] = ()) -> Callable[[Callable[..., None]], Callable[..., None]]:
+              neutral: Mapping[str, float], *, shows_in: Sequence[str], probe: Mapping,
+              local: bool = False, options: Sequence[str] = ()
+              ) -> Callable[[Callable[..., None]], Callable[..., None]]:
     def wrap(apply: Callable[..., None]) -> Callable[..., None]:
         EFFECTS.register(name)(Effect(name, physics, source, tuple(parameters), dict(neutral),
-                                      local, tuple(options), tuple(shows_in), apply))
+                                      local, tuple(options), tuple(shows_in), apply,
+                                      dict(probe)))
         return apply
     return wrap
 
@@ -138,7 +144,7 @@ def _none(vp: np.ndarray, road: np.ndarray, values: Mapping[str, float],
 
 
 EFFECTS.register("none")(Effect(
-    "none", "Nothing beyond the nominal car.", "-", (), {}, False, (), (), _none))
+    "none", "Nothing beyond the nominal car.", "-", (), {}, False, (), (), _none, {}))
 
 
 @_register("aero_downforce",
@@ -151,7 +157,8 @@ EFFECTS.register("none")(Effect(
             Parameter("lift_area_rear", "m2", 0.0, 5.0, "downforce area -C_L A of the rear "
                       "axle", "Katz (1995), ch. 6")),
            {"lift_area_front": 0.0, "lift_area_rear": 0.0},
-           shows_in=("Fz", "ay", "yaw_rate", "ax", "pedal_force", "vx"))
+           shows_in=("Fz", "ay", "yaw_rate", "ax", "pedal_force", "vx"),
+           probe={"lift_area_front": 0.8, "lift_area_rear": 1.2})
 def _downforce(vp, road, values, sections, option):
     vp[vk.VP_LIFT_F] = values["lift_area_front"]
     vp[vk.VP_LIFT_R] = values["lift_area_rear"]
@@ -163,7 +170,8 @@ def _downforce(vp, road, values, sections, option):
            "than the speed's rate of change.",
            _GILLESPIE + ", ch. 2 (grade resistance); public roads up to about 0.12 rad",
            (Parameter("grade", "rad", -0.2, 0.2, "road grade, uphill positive", _GILLESPIE),),
-           {"grade": 0.0}, shows_in=("pedal_force", "ax", "vx"), local=True)
+           {"grade": 0.0}, shows_in=("pedal_force", "ax", "vx"), local=True,
+           probe={"grade": 0.04})
 def _grade(vp, road, values, sections, option):
     road[list(sections), vk.R_GRADE] = values["grade"]
 
@@ -176,7 +184,8 @@ def _grade(vp, road, values, sections, option):
            "0.3 rad",
            (Parameter("bank", "rad", -0.3, 0.3, "bank angle, positive when the road falls to "
                       "the car's left", _GILLESPIE),),
-           {"bank": 0.0}, shows_in=("ay", "yaw_rate", "steer", "vy"), local=True)
+           {"bank": 0.0}, shows_in=("ay", "yaw_rate", "steer", "vy"), local=True,
+           probe={"bank": 0.05})
 def _bank(vp, road, values, sections, option):
     road[list(sections), vk.R_BANK] = values["bank"]
 
@@ -189,7 +198,7 @@ def _bank(vp, road, values, sections, option):
            (Parameter("friction_factor", "1", 0.2, 1.5, "peak friction of the road against "
                       "the table's", _PACEJKA),),
            {"friction_factor": 1.0}, shows_in=("ay", "yaw_rate", "vy", "steer", "ax"),
-           local=True)
+           local=True, probe={"friction_factor": 0.7})
 def _friction(vp, road, values, sections, option):
     road[list(sections), vk.R_MU] = values["friction_factor"]
 
@@ -200,7 +209,8 @@ def _friction(vp, road, values, sections, option):
            _GILLESPIE + ", ch. 4: f_r = 0.01 (1 + V / 160 km/h) for car tyres, k about 0.02 s/m",
            (Parameter("speed_coefficient", "s m-1", 0.0, 0.08, "relative rise of the rolling "
                       "resistance per m/s", _GILLESPIE),),
-           {"speed_coefficient": 0.0}, shows_in=("pedal_force", "ax", "vx"))
+           {"speed_coefficient": 0.0}, shows_in=("pedal_force", "ax", "vx"),
+           probe={"speed_coefficient": 0.02})
 def _rolling(vp, road, values, sections, option):
     vp[vk.VP_RR_SPEED] = values["speed_coefficient"]
 
@@ -213,7 +223,7 @@ def _rolling(vp, road, values, sections, option):
            (Parameter("toe_offset", "rad", -0.02, 0.02, "toe-in added to one wheel",
                       _GILLESPIE),),
            {"toe_offset": 0.0}, shows_in=("yaw_rate", "ay", "vy", "steer", "Fy"),
-           options=WHEELS)
+           options=WHEELS, probe={"toe_offset": 0.003})
 def _toe(vp, road, values, sections, option):
     vp[vk.VP_TOE0 + WHEELS.index(option)] = values["toe_offset"]
 
@@ -225,7 +235,8 @@ def _toe(vp, road, values, sections, option):
            _GILLESPIE + ", ch. 8 (steering system compliance); 0.2-1 deg per kN",
            (Parameter("compliance", "rad N-1", 0.0, 3e-5, "road-wheel steer lost per newton of "
                       "front lateral force", _GILLESPIE),),
-           {"compliance": 0.0}, shows_in=("yaw_rate", "ay", "steer"))
+           {"compliance": 0.0}, shows_in=("yaw_rate", "ay", "steer"),
+           probe={"compliance": 8e-6})
 def _compliance(vp, road, values, sections, option):
     vp[vk.VP_STEER_COMP] = values["compliance"]
 
@@ -238,7 +249,8 @@ def _compliance(vp, road, values, sections, option):
            "pressure and load",
            (Parameter("relaxation_factor", "1", 0.25, 4.0, "factor on the table's lateral and "
                       "longitudinal relaxation lengths", _PACEJKA),),
-           {"relaxation_factor": 1.0}, shows_in=("yaw_rate", "ay", "steer", "vy"))
+           {"relaxation_factor": 1.0}, shows_in=("yaw_rate", "ay", "steer", "vy"),
+           probe={"relaxation_factor": 2.0})
 def _lag(vp, road, values, sections, option):
     vp[vk.VP_RELAX] = values["relaxation_factor"]
 
@@ -250,7 +262,7 @@ def _lag(vp, road, values, sections, option):
            "tyre, several per cent for racing tyres",
            (Parameter("growth", "s2 m-2", 0.0, 3e-5, "relative growth of the rolling radius "
                       "per squared speed", _PACEJKA),),
-           {"growth": 0.0}, shows_in=("wheel_speed",))
+           {"growth": 0.0}, shows_in=("wheel_speed",), probe={"growth": 1e-5})
 def _growth(vp, road, values, sections, option):
     vp[vk.VP_GROWTH] = values["growth"]
 

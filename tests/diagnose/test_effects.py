@@ -186,3 +186,12 @@ def test_steer_compliance_costs_k_times_the_front_force_of_steer(car):
     front_force = _wheel(b, vk.W_FY)[:2].sum()
     # the driver holds the same path: the road wheels as before, the steer more by k Fy
     assert b[vk.C_STEER] - a[vk.C_STEER] == pytest.approx(k * front_force, rel=0.1)
+
+
+def test_every_effect_declares_where_a_diagnosis_first_looks():
+    """A probe per parameter, within its bounds and away from neutral (a screening step)."""
+    for name, effect in EFFECTS.items():
+        assert set(effect.probe) == {p.name for p in effect.parameters}, name
+        for p in effect.parameters:
+            assert p.lower <= effect.probe[p.name] <= p.upper, (name, p.name)
+            assert effect.probe[p.name] != effect.neutral[p.name], (name, p.name)
