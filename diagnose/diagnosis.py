@@ -252,7 +252,7 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     calibrate_first
         Fit the calibration factors first (off: judge the nominal car as it is).
     """
-    start = time_module.perf_counter()
+    started = time_module.perf_counter()
     replay = replay_path(rec)
     channels = [c for c in comparable(rec)
                 if not (replay.mode == "inputs" and c in INPUTS)]
@@ -292,19 +292,19 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
             screened.append((*screen(ev, baseline, cand), cand))
         screened.sort(key=lambda x: -x[0])
         kept, seen = [], set()
-        for gain, start, cand in screened:
+        for gain, estimate, cand in screened:
             effect_name = cand.templates[0].name
             if effect_name not in seen and gain > 0.0:
                 seen.add(effect_name)
-                kept.append((cand, start))
+                kept.append((cand, estimate))
             if len(kept) == FULL_FITS:
                 break
-        for i, (cand, start) in enumerate(kept):
+        for i, (cand, estimate) in enumerate(kept):
             if progress:
                 progress("hypotheses", len(cands) + i, len(cands) + FULL_FITS)
             # from where the screening's linear fit puts it (an effect flat at neutral, as a
             # road's grip below the limit, gives a least-squares start nowhere to go)
-            fits.append(fit_candidate(ev, cand, start=start))
+            fits.append(fit_candidate(ev, cand, start=estimate))
         if progress:
             progress("hypotheses", len(cands) + FULL_FITS, len(cands) + FULL_FITS)
 
@@ -398,5 +398,5 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
         verdict, mechanism, outcome, locations, parameters, before, after, cal, ranking,
         [t.as_dict() for t in features], [comp.keys[j] for j in mismatching],
         _regions(comp, baseline, mismatching, _series(comp)), ev.evaluations,
-        time_module.perf_counter() - start, replay, comp, baseline, chosen,
+        time_module.perf_counter() - started, replay, comp, baseline, chosen,
         _simulated(ev, baseline), sim_after)

@@ -34,4 +34,7 @@ def car():
     return Car(load_vehicle(root / "scenarios" / "vehicles" / "peugeot_406_hdi_loaded.yaml"),
                TableTyre.from_dataset(make_table(), source="synthetic test table"),
                DriverParameters.from_dict(scenario["driver"]),
-               SimulationSettings.from_dict(scenario["simulation"]))
+               # a 2 ms step (the scenario's is 1 ms) halves the tests' replays; recordings
+               # and replays here are made on the same step
+               SimulationSettings.from_dict({**scenario["simulation"], "time_step": 0.002,
+                                             "output_step": 0.01}))
