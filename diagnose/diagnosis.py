@@ -46,8 +46,6 @@ MISMATCH = 10.0
 FLOOR_FACTOR = 3.0
 #: A hypothesis explains the mismatch when it cuts the held-out error by at least this share.
 EXPLAINS = 0.3
-#: The best hypothesis is refitted jointly with the calibration when its score passes this.
-JOINT_FROM = 0.1
 #: A pair must do better than its best member by this share of the error to be preferred.
 PAIR_GAIN = 0.1
 #: Penalty on the held-out error reduction per fitted parameter (prefers the simpler).
@@ -322,15 +320,21 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
             - PER_PARAMETER * fit.n_parameters
 
     fits.sort(key=score, reverse=True)
+    # each hypothesis fitted in full is refitted jointly with the calibration: what the
+    # calibration took of the effect before it was modelled (a yaw offset taken up by the
+    # tyre's lateral factor and the load distribution) is given back
+    calibrations = {id(f): cal for f in fits}
+    for k, fit in enumerate(list(fits)):
+        joint, joint_cal = refit_jointly(ev, car, cal, fit)
+        ev.car = apply(car, cal.factors)
+        if score(joint) > score(fit):
+            fits[k] = joint
+            calibrations[id(joint)] = joint_cal
+    fits.sort(key=score, reverse=True)
     best = fits[0] if fits else None
-    if best is not None and score(best) > JOINT_FROM:
-        # the calibration and the best hypothesis refitted together: what the calibration
-        # took of the effect before it was modelled is given back
-        joint, joint_cal = refit_jointly(ev, car, cal, best)
-        if score(joint) > score(best):
-            fits[0], best, cal = joint, joint, joint_cal
-        else:
-            ev.car = apply(car, cal.factors)
+    if best is not None:
+        cal = calibrations[id(best)]
+        ev.car = apply(car, cal.factors)
     chosen = None
     if best is not None and score(best) >= EXPLAINS:
         chosen = best
