@@ -15,7 +15,6 @@ import numpy as np
 from numba import njit
 
 from vehicle.kernels import (
-    A_RD,
     DP_LONG_LAG,
     N_ACC,
     N_WQ,
@@ -28,8 +27,6 @@ from vehicle.kernels import (
     S_FCMD,
     S_IV,
     S_OM,
-    S_PHI,
-    S_R,
     S_U,
     VP_BANK,
     VP_CDA,
@@ -49,6 +46,7 @@ from vehicle.kernels import (
     actuators,
     advance,
     locate,
+    runaway,
     vehicle_forces,
 )
 
@@ -167,9 +165,7 @@ def replay(state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sgx, starts, road, re
             _record(record[rows], t, state, wq, acc, distance, 0.0, 0.0, v_target,
                     _at(rec_t, rec_a, t), section_index, starts, vp)
             rows += 1
-        if not (np.isfinite(state[S_U]) and np.isfinite(state[S_R])
-                and np.isfinite(state[S_PHI]) and np.isfinite(acc[A_RD])
-                and abs(state[S_PHI]) < 0.5):
+        if runaway(state, acc):
             status = NOT_FINITE
             break
         distance += dt * max(state[S_U], 0.0)

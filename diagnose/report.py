@@ -3,9 +3,7 @@
 
 from __future__ import annotations
 
-import base64
 import html
-import io
 import json
 import math
 from pathlib import Path
@@ -14,6 +12,7 @@ import numpy as np
 import xarray as xr
 
 from diagnose.diagnosis import Diagnosis
+from toolbox.figures import png_base64, pyplot
 from toolbox.files import atomic_output, write_netcdf
 
 
@@ -88,22 +87,6 @@ def dataset(d: Diagnosis) -> xr.Dataset:
     return ds
 
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _png(fig) -> str:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=90)
-    _pyplot().close(fig)
-    return base64.b64encode(buffer.getvalue()).decode()
-
-
 def _shade(ax, d: Diagnosis) -> None:
     for loc in d.locations:
         ax.axvspan(loc.t0, loc.t1, color="tab:red", alpha=0.12, lw=0)
@@ -112,7 +95,7 @@ def _shade(ax, d: Diagnosis) -> None:
 def fit_figure(d: Diagnosis) -> str:
     """Recorded against simulated (calibrated car, and with the verdict's effect) for the
     mismatching series, or the main ones when nothing mismatches (PNG, base64)."""
-    plt = _pyplot()
+    plt = pyplot()
     comp = d.comparison
     keys = d.mismatching or [k for k in ("ay", "yaw_rate", "ax", "pedal_force", "vx")
                              if k in comp.keys][:3]
@@ -136,12 +119,12 @@ def fit_figure(d: Diagnosis) -> str:
     axes[-1, 0].set_xlabel("time [s]")
     fig.suptitle("Recorded and simulated (shaded: where the mismatch is located)")
     fig.tight_layout()
-    return _png(fig)
+    return png_base64(fig, dpi=90)
 
 
 def residual_figure(d: Diagnosis) -> str:
     """Smoothed normalised residuals before (and after) the fit, with the sections (PNG)."""
-    plt = _pyplot()
+    plt = pyplot()
     comp = d.comparison
     fig, ax = plt.subplots(figsize=(11, 3.6))
     keys = d.mismatching or list(comp.keys)
@@ -165,12 +148,12 @@ def residual_figure(d: Diagnosis) -> str:
     ax.legend(fontsize=7, ncol=4)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    return _png(fig)
+    return png_base64(fig, dpi=90)
 
 
 def ranking_figure(d: Diagnosis) -> str:
     """Held-out error reduction of every hypothesis fitted in full (PNG, base64)."""
-    plt = _pyplot()
+    plt = pyplot()
     rows = d.ranking[:10]
     fig, ax = plt.subplots(figsize=(8, 0.45 * max(len(rows), 1) + 1.2))
     if rows:
@@ -183,7 +166,7 @@ def ranking_figure(d: Diagnosis) -> str:
                 ha="center", va="center", transform=ax.transAxes)
     ax.set_xlabel("held-out error reduction (dotted: what explains)")
     fig.tight_layout()
-    return _png(fig)
+    return png_base64(fig, dpi=90)
 
 
 def write(d: Diagnosis, out: Path, *, recording: str, scenario: str) -> list[Path]:

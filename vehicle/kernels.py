@@ -634,6 +634,14 @@ def actuators(f_cmd, u, om_front, vp):
 
 
 @njit(cache=True)
+def runaway(state, acc):
+    """True when the car's state is no longer finite or it has rolled over (0.5 rad)."""
+    return not (np.isfinite(state[S_U]) and np.isfinite(state[S_R])
+                and np.isfinite(state[S_PHI]) and np.isfinite(acc[A_RD])
+                and abs(state[S_PHI]) < 0.5)
+
+
+@njit(cache=True)
 def simulate(state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sgx, ps, px, py, ph, pk, pv2,
              pa, psec, road, ff_ay, ff_u, dt, t_max, hold_time, every, record):
     """Drive the car along the path until it has stopped at the end and held for ``hold_time``.
@@ -738,9 +746,7 @@ def run_steps(k_start, k_end, state, vp, dp, kg, ag, zg, cg, table, sgz, sgy, sg
             _record(record[rows], t, state, wq, acc, s, offset, e_psi, vt_here, at_here, psec,
                     ps, vp)
             rows += 1
-        if not (np.isfinite(state[S_U]) and np.isfinite(state[S_R])
-                and np.isfinite(state[S_PHI]) and np.isfinite(acc[A_RD])
-                and abs(state[S_PHI]) < 0.5):
+        if runaway(state, acc):
             status = NOT_FINITE
             break
         if abs(offset) > dp[DP_PATH_LIMIT] and s < s_end:

@@ -2,36 +2,19 @@
 
 from __future__ import annotations
 
-import base64
 import html
-import io
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from toolbox.figures import png_base64, pyplot
 from toolbox.files import atomic_output
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _png(fig) -> str:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=100)
-    _pyplot().close(fig)
-    return base64.b64encode(buffer.getvalue()).decode()
 
 
 def transverse_profiles(results: xr.Dataset) -> str:
     """Worn depth across the tread for every wheel (PNG, base64)."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7, 4))
     y = results["y"].values * 1e3
     for wheel in results["wheel"].values:
@@ -43,17 +26,17 @@ def transverse_profiles(results: xr.Dataset) -> str:
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    return _png(fig)
+    return png_base64(fig)
 
 
 def wear_maps(results: xr.Dataset) -> str:
     """Worn depth over the rolling surface (theta, y) of every wheel (PNG, base64)."""
-    return _png(wear_map_figure(results))
+    return png_base64(wear_map_figure(results))
 
 
 def wear_map_figure(results: xr.Dataset):
     """The figure of :func:`wear_maps`: one panel per wheel run, a shared colour scale."""
-    plt = _pyplot()
+    plt = pyplot()
     wheels = list(results["wheel"].values)
     # one panel per wheel that was run: 1 x n up to two wheels, 2 x 2 beyond
     rows, columns = (1, len(wheels)) if len(wheels) <= 2 else (2, 2)
@@ -79,7 +62,7 @@ def wear_map_figure(results: xr.Dataset):
 
 def section_bars(results: xr.Dataset) -> str:
     """Mass lost per track section and wheel (PNG, base64)."""
-    plt = _pyplot()
+    plt = pyplot()
     sections = list(results["section"].values)
     wheels = list(results["wheel"].values)
     fig, ax = plt.subplots(figsize=(9, 4))
@@ -94,14 +77,14 @@ def section_bars(results: xr.Dataset) -> str:
     ax.legend()
     ax.grid(True, axis="y", alpha=0.3)
     fig.tight_layout()
-    return _png(fig)
+    return png_base64(fig)
 
 
 def mileage_profiles(results: xr.Dataset) -> str:
     """Transverse worn profile of every wheel after the long mileage, with the profile
     feedback and (when compared) without, and below them the difference of the two, deeper
     downwards as above (PNG, base64); thin lines: earlier intervals."""
-    plt = _pyplot()
+    plt = pyplot()
     wheels = list(results["wheel"].values)
     compared = "mileage_rubber_depth_profile_no_feedback" in results
     fig, axes = plt.subplots(2 if compared else 1, len(wheels),
@@ -135,7 +118,7 @@ def mileage_profiles(results: xr.Dataset) -> str:
         axes[1, 0].invert_yaxis()
         axes[1, 0].set_ylabel(f"{feedback} feedback minus none [um]")
     fig.tight_layout()
-    return _png(fig)
+    return png_base64(fig)
 
 
 def mileage_rows(results: xr.Dataset) -> list[dict[str, str]]:
