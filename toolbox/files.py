@@ -94,16 +94,24 @@ def atomic_output(path: str | Path) -> Iterator[Path]:
 # text variables longer than this (a label per time sample) are stored as deflated character
 # arrays; shorter ones (wheel and section names) stay variable-length strings, as readers expect
 LONG_TEXT = 64
+# the int32 a netCDF reader masks as missing when a variable has no _FillValue (netCDF-C's
+# NC_FILL_INT): a packed series never stores it
+_INT32_FILL = -2147483647
 
 
-def compressed_encoding(data: xr.Dataset, level: int = 4) -> dict[str, dict]:
+def compressed_encoding(data: xr.Dataset, level: int = 9) -> dict[str, dict]:
     """netCDF encoding that deflates every numeric variable (zlib with byte shuffle).
 
-    Lossless: values read back bit for bit. Long text variables (more than ``LONG_TEXT``
-    labels, e.g. the track section at every sample) become deflated character arrays, which
-    read back as the same strings (as an object array); short ones are left as they are, since
-    netCDF4 cannot deflate variable-length strings. Every variable is one chunk: the series
-    are read whole, and one chunk deflates better than several (measured on results.nc).
+    Lossless: values read back bit for bit. A float64 series that is exactly ``offset + k
+    step`` (a time coordinate) is stored as the integers ``k`` with ``scale_factor`` and,
+    when not zero, ``add_offset`` (:func:`exact_step_packing`), which every CF reader decodes
+    to the same bits; any other series is stored as it is. Long text variables (more than
+    ``LONG_TEXT`` labels, e.g. the track section at every sample) become deflated character
+    arrays, which read back as the same strings (as an object array); short ones are left as
+    they are, since netCDF4 cannot deflate variable-length strings. Every variable is one
+    chunk: the series are read whole, and one chunk deflates better than several (measured on
+    results.nc). Only zlib is used, the one compressor built into every HDF5 library: the
+    files open in any netCDF-4 reader without a filter plugin.
 
     Parameters
     ----------
@@ -115,17 +123,94 @@ def compressed_encoding(data: xr.Dataset, level: int = 4) -> dict[str, dict]:
     Returns
     -------
     dict
-        The ``encoding`` argument of :meth:`xarray.Dataset.to_netcdf`, by variable name.
+        The ``encoding`` argument of :meth:`xarray.Dataset.to_netcdf`, by variable name; it
+        replaces whatever encoding the variables carry.
     """
     encoding = {}
     for name, variable in data.variables.items():
         if variable.ndim == 0:
             continue
+        deflate = {"zlib": True, "complevel": level, "shuffle": True}
         if variable.dtype.kind in "fiub":
-            encoding[name] = {"zlib": True, "complevel": level, "shuffle": True}
+            encoding[name] = {**(exact_step_packing(variable, name) or {}), **deflate}
         elif variable.dtype.kind in "OUS" and variable.size > LONG_TEXT and _all_text(variable):
-            encoding[name] = {"dtype": "S1", "zlib": True, "complevel": level, "shuffle": True}
+            encoding[name] = {"dtype": "S1", **deflate}
     return encoding
+
+
+def exact_step_packing(variable: xr.Variable, name: str) -> dict | None:
+    """The int32 packing under which a float64 series reads back to the bit, if there is one.
+
+    A series is packed when it is exactly ``add_offset + k * scale_factor`` with integers ``k``:
+    the step is tried as the median difference and rounded to 12 and 6 significant digits, the
+    offset as 0 and as the first value. A packing is returned only when decoding it gives
+    every value back to the bit, both as netCDF4-python and netCDF-C readers decode
+    (``k * scale_factor + add_offset`` in float64) and through the encoder and decoder of
+    the installed xarray. A -0.0, NaN, infinities, counts beyond int32 and times that
+    accumulate rounding (a running sum of ``dt``) fail that test and keep float64.
+
+    Parameters
+    ----------
+    variable : xarray.Variable
+        A variable of the dataset to be written.
+    name : str
+        Its name; a series that is not its dimension's coordinate also gets a ``_FillValue``
+        (netCDF's default int32 fill, which no packed value takes), as CF asks of packed data
+        that is not a coordinate.
+
+    Returns
+    -------
+    dict or None
+        ``dtype``, ``scale_factor`` [the variable's unit], when not zero ``add_offset`` [the
+        variable's unit], and ``_FillValue`` for a series that is not a coordinate, for the
+        ``encoding`` of :meth:`xarray.Dataset.to_netcdf`; None when the variable is not a
+        one-dimensional float64 series of at least 3 finite values with such a step.
+    """
+    import numpy as np
+    import xarray as xr
+
+    values = variable.values
+    if variable.ndim != 1 or values.dtype != np.float64 or values.size < 3 \
+            or not np.all(np.isfinite(values)):
+        return None
+    median_step = float(np.median(np.diff(values)))
+    if median_step == 0.0 or not np.isfinite(median_step):
+        return None
+    steps = dict.fromkeys((float(f"{median_step:.12g}"), float(f"{median_step:.6g}"),
+                           median_step))
+    for step in steps:
+        for offset in dict.fromkeys((0.0, float(values[0]))):
+            with np.errstate(all="ignore"):
+                counts = np.rint((values - offset) / step)
+            if not np.all(np.abs(counts) < -_INT32_FILL):  # also excludes the fill value
+                continue
+            packing = {"dtype": "int32", "scale_factor": step}
+            if offset != 0.0:  # (a first value -0.0 is tried as the offset 0.0)
+                packing["add_offset"] = offset
+            if variable.dims != (name,):
+                packing["_FillValue"] = np.int32(_INT32_FILL)
+            # netCDF4-python's and netCDF-C's decoding: k * scale_factor (+ add_offset)
+            plain = counts.astype(np.int32).astype(np.float64) * step
+            if "add_offset" in packing:
+                plain = plain + offset
+            if not _same_bits(plain, values):
+                continue
+            # the integers xarray's encoder makes of the values, and its decoding of them
+            encoded = xr.conventions.encode_cf_variable(
+                xr.Variable(variable.dims, values, encoding=dict(packing)), name=name)
+            decoded = xr.conventions.decode_cf_variable(name, encoded)
+            if encoded.dtype == np.int32 and _same_bits(np.asarray(decoded.values), values) \
+                    and np.array_equal(np.asarray(encoded.values), counts):
+                return packing
+    return None
+
+
+def _same_bits(first, second) -> bool:
+    """Equal float arrays to the bit (signed zeros told apart)."""
+    import numpy as np
+
+    return first.dtype == second.dtype and first.shape == second.shape \
+        and bool(np.array_equal(first.view(np.uint64), second.view(np.uint64)))
 
 
 def _all_text(variable: xr.Variable) -> bool:
@@ -158,7 +243,9 @@ def netcdf_to(data: xr.Dataset, path: str | Path) -> Path:
         for key in ("contiguous", "chunksizes", "original_shape", "source", "zlib",
                     "complevel", "shuffle", "compression", "fletcher32", "dtype"):
             if key == "dtype" and variable.dtype.kind not in "OUS":
-                continue  # a packed or narrowed numeric dtype is the data's own choice
+                # a scalar keeps the packing it was read with (its scale_factor needs its
+                # dtype); an array's whole encoding comes from compressed_encoding
+                continue
             variable.encoding.pop(key, None)
     data.to_netcdf(path, engine="netcdf4", encoding=compressed_encoding(data))
     return Path(path)

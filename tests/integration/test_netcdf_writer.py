@@ -3,11 +3,14 @@ read back as it was written, to the last bit."""
 
 from __future__ import annotations
 
+import warnings
+
+import netCDF4
 import numpy as np
 import pytest
 import xarray as xr
 
-from toolbox.files import LONG_TEXT, write_netcdf
+from toolbox.files import LONG_TEXT, exact_step_packing, write_netcdf
 from wearmaps.datasets import results_dataset
 
 
@@ -135,3 +138,90 @@ def results() -> xr.Dataset:
 def test_results_dataset_reads_back_to_the_bit(results, tmp_path):
     path = write_netcdf(results, tmp_path / "results.nc")
     _assert_identical(path, results)
+
+
+def _stored(path, name: str) -> tuple[np.dtype, dict]:
+    """The dtype a variable has on disk and its attributes, as netCDF-C gives them."""
+    with netCDF4.Dataset(path) as handle:
+        variable = handle[name]
+        return variable.dtype, {key: variable.getncattr(key) for key in variable.ncattrs()}
+
+
+def _series() -> dict[str, np.ndarray]:
+    """Series that are exact multiples of a step, and look-alikes that are not."""
+    k = np.arange(4000)
+    # dt added up: integer-like, but the running sum drifts off k dt by a few ulps
+    summed = np.cumsum(np.full(k.size, 0.005)) - 0.005
+    assert not np.array_equal(summed, k * 0.005)  # the look-alike this test is about
+    one_ulp_off = k * 0.005
+    one_ulp_off[1234] = np.nextafter(one_ulp_off[1234], np.inf)
+    signed_zero = k * 0.005
+    signed_zero[0] = -0.0
+    with_nan = k * 0.005
+    with_nan[7] = np.nan
+    with_inf = k * 0.005
+    with_inf[-1] = np.inf
+    # every value k 5 ms, but the last k beyond int32: stays float64
+    too_many_steps = k * 0.005
+    too_many_steps[-1] = 2.0 ** 33 * 0.005
+    assert np.array_equal(np.rint(too_many_steps / 0.005) * 0.005, too_many_steps)
+    return {
+        "k_dt": k * 0.005,                          # exact: k times 5 ms
+        "offset_k_dt": 0.001 + k * 0.002,           # exact: chunk centres, 1 ms + k 2 ms
+        "large_step": 12.5 + k * 1e6,               # exact, an offset that is not a multiple
+        "summed": summed,
+        "one_ulp_off": one_ulp_off,
+        "signed_zero": signed_zero,
+        "with_nan": with_nan,
+        "with_inf": with_inf,
+        "too_many_steps": too_many_steps,
+        "angle": np.linspace(0.0, 2.0 * np.pi, k.size, endpoint=False),  # not k times a step
+        "noise": np.random.default_rng(7).normal(size=k.size),
+    }
+
+
+PACKED = ("k_dt", "offset_k_dt", "large_step")
+
+
+def test_a_series_of_exact_steps_is_stored_as_integers_and_read_back_to_the_bit(tmp_path):
+    series = _series()
+    data = xr.Dataset({name: ("sample", values, {"units": "s"})
+                       for name, values in series.items()},
+                      coords={"time": ("time", series["k_dt"], {"units": "s"})})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no SerializationWarning about a missing _FillValue
+        path = write_netcdf(data, tmp_path / "series.nc")
+    _assert_identical(path, data)
+    for name in (*series, "time"):
+        dtype, attrs = _stored(path, name)
+        packed = name in (*PACKED, "time")
+        assert (dtype == np.int32) == packed, name
+        assert ("scale_factor" in attrs) == packed, name
+        if packed and name != "time":
+            # packed data that is not a coordinate declares its missing value (CF 8.1)
+            assert attrs["_FillValue"] == np.iinfo(np.int32).min + 1, name
+    # a reader without xarray (netCDF4 scales the integers itself) gets the same bits
+    with netCDF4.Dataset(path) as handle:
+        for name in (*PACKED, "time"):
+            back = np.ma.getdata(handle[name][:])
+            expected = data[name].values
+            assert back.dtype == np.float64 and not np.ma.is_masked(handle[name][:]), name
+            assert np.array_equal(back.view(np.uint64), expected.view(np.uint64)), name
+
+
+def test_a_packing_is_offered_only_when_it_is_lossless():
+    series = _series()
+    for name, values in series.items():
+        packing = exact_step_packing(xr.Variable("sample", values), name)
+        assert (packing is not None) == (name in PACKED), name
+        if packing is not None:
+            # decoded by hand as CF defines it: k scale_factor + add_offset, in float64
+            counts = np.rint((values - packing.get("add_offset", 0.0)) / packing["scale_factor"])
+            decoded = counts * packing["scale_factor"] + packing.get("add_offset", 0.0)
+            assert np.array_equal(decoded.view(np.uint64), values.view(np.uint64)), name
+    # only one-dimensional float64 series are considered
+    k = np.arange(100)
+    assert exact_step_packing(xr.Variable(("a", "b"), np.stack([k * 0.5, k * 0.5])), "x") is None
+    assert exact_step_packing(xr.Variable("a", (k * 0.5).astype(np.float32)), "a") is None
+    assert exact_step_packing(xr.Variable("a", np.full(100, 3.0)), "a") is None  # no step
+    assert exact_step_packing(xr.Variable("a", k[:2] * 0.5), "a") is None  # too short
