@@ -15,6 +15,7 @@ Prints the confusion matrix, accuracy by effect size and
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import sys
 import tempfile
@@ -38,7 +39,7 @@ def nominal_car():
                pieces["name"])
 
 
-def _diagnose(path: str) -> dict:
+def _diagnose(path: str, always_fit: bool = False) -> dict:
     """In a worker: read the recording file and diagnose it (nothing else crosses over)."""
     import warnings
 
@@ -48,13 +49,14 @@ def _diagnose(path: str) -> dict:
     warnings.simplefilter("ignore")
     rec = load_netcdf(path)
     start = time.perf_counter()
-    d = diagnose(rec, nominal_car())
+    d = diagnose(rec, nominal_car(), always_fit=always_fit)
     return {"path": path, "mechanism": d.mechanism, "outcome": d.outcome,
             "locations": [(loc.s0, loc.s1) for loc in d.locations],
             "parameters": d.parameters, "before": d.heldout_error_before,
             "after": d.heldout_error_after, "wall": time.perf_counter() - start,
             "length": d.replay.length,
-            "evaluations": d.evaluations}
+            "evaluations": d.evaluations, "energies": d.energies, "fits": d.fits,
+            "mismatching": d.mismatching, "ranking": d.ranking}
 
 
 def _overlap(found: list, spans: list, length: float, margin: float = 30.0) -> bool:
@@ -93,6 +95,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--noise", type=float, default=0.02,
                         help="sensor noise, share of each channel's standard deviation")
     parser.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
+    parser.add_argument("--dump", help="write every recording's diagnosis and truth to this "
+                        "JSON-lines file (series energies, every fitted hypothesis)")
+    parser.add_argument("--always-fit", action="store_true",
+                        help="fit the hypotheses even where nothing mismatches (with --dump: "
+                        "a study of the decision rule; the verdicts stay as they are)")
+    parser.add_argument("--only", help="diagnose only the recordings whose concealed effect is "
+                        "one of these (comma-separated names, 'none' for the nulls); the same "
+                        "recordings are generated")
     args = parser.parse_args(argv)
 
     from diagnose.synthetic import generate
@@ -113,17 +123,28 @@ def main(argv: list[str] | None = None) -> int:
             rec.to_netcdf(path)
             truths[path] = truth
         generated = time.perf_counter() - start
+        if args.only:
+            wanted = set(args.only.split(","))
+            truths = {p: t for p, t in truths.items()
+                      if (t.effect.name if t.effect else "none") in wanted}
         with ProcessPoolExecutor(max_workers=args.workers) as pool:
-            results = list(pool.map(_diagnose, sorted(truths)))
+            results = list(pool.map(_diagnose, sorted(truths),
+                                    [args.always_fit] * len(truths)))
     wall = time.perf_counter() - start
     labels = ["none"] + names[1:]
     confusion = {t: {p: 0 for p in labels + ["unexplained"]} for t in labels}
     correct, nulls, false_alarms, localised, reductions, errors = 0, 0, 0, [], [], []
     seen: list[tuple[bool, bool]] = []  # (detectable at this noise, named)
     by_size: dict = {}
+    dump = open(args.dump, "w") if args.dump else None  # noqa: SIM115
     for r in results:
         truth = truths[r["path"]]
         true_name = truth.effect.name if truth.effect else "none"
+        if dump:
+            dump.write(json.dumps({**r, "path": Path(r["path"]).stem, "truth": true_name,
+                                   "truth_values": truth.effect.values if truth.effect else {},
+                                   "size": truth.size, "spans": truth.spans,
+                                   "factors": truth.factors}, default=float) + "\n")
         said = r["mechanism"] or ("unexplained" if r["outcome"] == "unexplained" else "none")
         print(f"{Path(r['path']).stem}: concealed {true_name} "
               f"({truth.effect.describe() if truth.effect else '-'}, {truth.size}, acts on "
@@ -148,6 +169,8 @@ def main(argv: list[str] | None = None) -> int:
             true_value = _main_value(truth.effect)
             if fitted is not None and true_value != 0.0:
                 errors.append(abs(fitted - true_value) / abs(true_value))
+    if dump:
+        dump.close()
     width = max(len(x) for x in labels + ["unexplained"])
     print(f"{args.n} recordings, noise {args.noise:g}, seed {args.seed}: generated in "
           f"{generated:.0f} s, whole run {wall:.0f} s on {args.workers} workers "

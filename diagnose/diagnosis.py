@@ -111,6 +111,11 @@ class Diagnosis:
     best: Fit | None = field(repr=False)
     simulated_before: np.ndarray = field(repr=False)
     simulated_after: np.ndarray = field(repr=False)
+    #: series → held-out mean square smoothed normalised residual and the replay's floor
+    energies: dict = field(default_factory=dict)
+    #: every hypothesis fitted, with its held-out energy per series (for the benchmark's study
+    #: of the decision rule)
+    fits: list = field(default_factory=list, repr=False)
 
 
 def excess(energy: np.ndarray, floor: np.ndarray) -> np.ndarray:
@@ -234,7 +239,7 @@ def _verdict_text(fit: Fit, parameters: dict, locations: list[Location], before:
 
 def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
              progress: Callable[[str, int, int], None] | None = None,
-             calibrate_first: bool = True) -> Diagnosis:
+             calibrate_first: bool = True, always_fit: bool = False) -> Diagnosis:
     """Diagnose a recording against a car (see the module docstring).
 
     Parameters
@@ -249,6 +254,9 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
         ``progress(stage, done, total)`` as hypotheses are fitted.
     calibrate_first
         Fit the calibration factors first (off: judge the nominal car as it is).
+    always_fit
+        Fit the hypotheses even when no series mismatches (the verdict stays "consistent";
+        the fits are kept in :attr:`Diagnosis.fits` for a study of the decision rule).
     """
     started = time_module.perf_counter()
     replay = replay_path(rec)
@@ -257,7 +265,8 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     comp = compare.prepare(rec, replay, channels, car.vehicle)
     ev = Evaluator(replay, comp, car)
     if calibrate_first:
-        cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car)
+        cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car,
+                        samples=int(comp.train.sum()))
     else:
         cal = Calibration({p.name: 1.0 for p in CALIBRATED},
                           {p.name: 0.0 for p in CALIBRATED}, float("nan"), 0)
@@ -281,7 +290,7 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
                                                         if n != "none"]
     fits: list[Fit] = []
     screened: list[tuple[float, Candidate, np.ndarray]] = []
-    if mismatching:
+    if mismatching or always_fit:
         cands = [c for n in names for c in candidates(ev, baseline, EFFECTS.get(n))]
         # every candidate screened by a linearised fit, the most promising fitted in full
         for i, cand in enumerate(cands):
@@ -338,7 +347,7 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     chosen = None
     if best is not None and score(best) >= EXPLAINS:
         chosen = best
-    elif best is not None:
+    elif best is not None and mismatching:
         # no single effect explains enough: pairs of the best distinct effects
         tops, seen = [], set()
         for f in fits:
@@ -403,4 +412,9 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
         [t.as_dict() for t in features], [comp.keys[j] for j in mismatching],
         _regions(comp, baseline, mismatching, _series(comp)), ev.evaluations,
         time_module.perf_counter() - started, replay, comp, baseline, chosen,
-        _simulated(ev, baseline), sim_after)
+        _simulated(ev, baseline), sim_after,
+        {k: {"heldout": round(float(raw0[j]), 4), "floor": round(float(floor[j]), 4)}
+         for j, k in enumerate(comp.keys)},
+        [{"hypothesis": f.name, "parameters": f.n_parameters,
+          "effects": [a.name for a in f.applied],
+          "heldout": [round(float(x), 4) for x in f.heldout]} for f in fits])

@@ -43,6 +43,7 @@ def summary(d: Diagnosis) -> dict:
         "heldout_error_unit": "RMS of the smoothed residual above the replay's floor, in "
                               "units of the noise (1: the noise alone)",
         "mismatching_series": d.mismatching,
+        "series_energy": d.energies,
         "calibration": {"factors": d.calibration.factors, "errors": d.calibration.errors},
         "ranking": d.ranking,
         "features": d.features,
