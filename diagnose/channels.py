@@ -94,6 +94,8 @@ _declare("cycle_track", None, "track file driven in the cycle", ("cycle",), _LAB
          "file name, relative to the recording")
 _declare("cycle_distance", "length", "distance driven over the cycle for this measurement",
          ("cycle",), (1.0, 1e9), "a cycle shorter than 1 m measures no wear", "positive")
+_declare("cycle_surface", None, "road surface of the cycle", ("cycle",), _LABEL, "labels",
+         "any text; cycles with the same label were driven on the same road surface")
 
 # --- vehicle channels -----------------------------------------------------------------------
 _declare("position_x", "length", "x position in a local earth-fixed frame", TIME, (-1e6, 1e6),
@@ -191,7 +193,7 @@ _declare("mass_loss_rate", "mass_per_length", "tread mass lost per distance over
 
 #: Coordinates: dimension labels and per-dimension auxiliary variables.
 COORDINATES: tuple[str, ...] = ("time", "wheel", "checkpoint", "odometer", "y", "cycle",
-                                "cycle_track", "cycle_distance")
+                                "cycle_track", "cycle_distance", "cycle_surface")
 #: Variables each dimension needs when it is used.
 REQUIRED_FOR_DIM: dict[str, tuple[str, ...]] = {
     "time": ("time",), "wheel": ("wheel",), "checkpoint": ("odometer",), "y": ("y",),

@@ -31,6 +31,21 @@ def diagnose_command(
                                     "see parrt list)"),
         workers: int = typer.Option(default_workers(), "--workers", min=1,
                                     help=WORKERS_HELP + ", for the tyre table"),
+        wear_map: Path = typer.Option(None, "--wear-map", metavar="MAP.nc",
+                                      help="wear measurements: the wear-rate map of the car "
+                                      "and tyre (parrt wear-map; default: built from the "
+                                      "scenario over the wear-map manoeuvres, cached)"),
+        wear_prediction: str = typer.Option("map", "--wear-prediction", metavar="map|direct",
+                                            help="wear measurements: the map integrated "
+                                            "over each cycle, or a direct wear run per cycle"),
+        wear_noise: float = typer.Option(None, "--wear-noise", metavar="REL",
+                                         help="wear measurements: relative error of a wear "
+                                         "rate (default: the recording's, repeated cycles' "
+                                         "scatter, else 0.10)"),
+        weighing_resolution: float = typer.Option(None, "--weighing-resolution",
+                                                  metavar="GRAMS",
+                                                  help="wear measurements: weighing error "
+                                                  "[g] (default 1 g)"),
 ) -> None:
     """Replay a recording on the car, calibrate it, locate the mismatch and name the physics
     left out (or say that the catalogue does not explain it)."""
@@ -47,9 +62,15 @@ def diagnose_command(
     names = None
     if effects.strip():
         names = [n.strip() for n in effects.split(",") if n.strip()]
-        for name in names:
-            EFFECTS.get(name, key="--effects")
     rec = load_recording(recording, column_map)
+    from diagnose.wear_run import is_wear_recording
+
+    if is_wear_recording(rec):
+        _diagnose_wear(rec, recording, scenario, output, names, workers, wear_map,
+                       wear_prediction, wear_noise, weighing_resolution)
+        return
+    for name in names or ():
+        EFFECTS.get(name, key="--effects")
     with StageProgress() as progress:
         pieces = load_drive_scenario(scenario, workers=workers, progress=progress, track=False)
         car = Car(pieces["vehicle"], pieces["tyre"], pieces["driver"], pieces["settings"],
@@ -63,3 +84,45 @@ def diagnose_command(
                            "heldout_error_after": round(result.heldout_error_after, 3),
                            "evaluations": result.evaluations,
                            "wall_time_s": round(result.wall_time, 1)}))
+
+
+def _diagnose_wear(rec, recording: Path, scenario: Path, output: Path, names, workers: int,
+                   wear_map: Path | None, prediction: str, noise: float | None,
+                   resolution: float | None) -> None:
+    """The wear branch: mass loss per wheel and cycle against the wear chain."""
+    import json
+
+    from diagnose.wear import RELATIVE_NOISE, WEIGHING_RESOLUTION
+    from diagnose.wear_hypotheses import WEAR_HYPOTHESES
+    from diagnose.wear_prediction import PREDICTIONS
+    from diagnose.wear_report import write
+    from diagnose.wear_run import diagnose_wear_recording
+    from scenarios.drive_command import load_drive_scenario
+    from toolbox.inputs import InputError
+
+    for name in names or ():
+        WEAR_HYPOTHESES.get(name, key="--effects")
+    if prediction not in PREDICTIONS:
+        raise InputError(f"unknown wear prediction {prediction!r}", key="--wear-prediction",
+                         expected="one of " + ", ".join(PREDICTIONS))
+    if noise is not None:
+        RELATIVE_NOISE.check(noise, key="--wear-noise")
+    if resolution is not None:
+        resolution = WEIGHING_RESOLUTION.check(resolution * 1e-3, key="--weighing-resolution")
+    with StageProgress() as progress:
+        pieces = load_drive_scenario(scenario, workers=workers, progress=progress, track=False)
+        result, predicted, extra = diagnose_wear_recording(
+            rec, scenario, pieces, wear_map_file=wear_map, method=prediction, relative=noise,
+            resolution=resolution, hypotheses=names, workers=workers, progress=progress)
+    for note in predicted.notes:
+        typer.echo(f"warning: {note}", err=True)
+    for path in write(result, predicted, Path(output), recording=str(recording),
+                      scenario=str(scenario), extra=extra):
+        typer.echo(f"wrote {path}")
+    typer.echo(result.verdict)
+    typer.echo(json.dumps({"outcome": result.outcome, "mechanism": result.mechanism,
+                           "heldout_error_before": round(result.heldout_error_before, 3),
+                           "heldout_error_after": round(result.heldout_error_after, 3),
+                           "abrasion_factor": round(
+                               result.calibration["abrasion_factor"]["value"], 4),
+                           "wall_time_s": extra.get("wall_time_s")}))

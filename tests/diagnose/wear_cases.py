@@ -1,0 +1,115 @@
+"""Synthetic wear measurements for the wear-diagnosis tests: an analytic wear law over
+(ax, ay, v), a small wear-rate map sampled from it, drive cycles as route CSVs, and measured
+wear made from the law with concealed factors.
+
+The law is ``rate_w = C_w (0.3 + (ay - s_w ay_0)^2 / a0^2 + ax^2 / a0^2) (1 + v / v0)`` with
+the outer wheels (``s_w``: +1 left, -1 right, so a left turn loads the right wheels) and the
+fronts ``C_w`` higher: smooth, positive, and with a different share per wheel in every cycle.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+WHEELS = ("LF", "RF", "LR", "RR")
+SCALE = {"LF": 2.0e-8, "RF": 2.0e-8, "LR": 1.2e-8, "RR": 1.2e-8}  # kg/m
+SIDE = {"LF": 1.0, "RF": -1.0, "LR": 1.0, "RR": -1.0}
+A0, V0 = 2.0, 40.0
+
+
+def law(wheel: str, ax, ay, v):
+    """The concealed model's wear per unit length [kg m-1] of ``wheel`` at (ax, ay, v)."""
+    ax, ay, v = (np.asarray(x, dtype=float) for x in (ax, ay, v))
+    return SCALE[wheel] * (0.3 + ((ay + SIDE[wheel] * 0.25 * ay) ** 2 + ax ** 2) / A0 ** 2) \
+        * (1.0 + v / V0)
+
+
+def wear_map():
+    """A WearRateMap sampled from the law on a (ax, ay, v) grid covering the cycles."""
+    from wearmaps.route import WearRateMap
+
+    ax, ay, v = np.meshgrid(np.linspace(-3, 3, 13), np.linspace(-4, 4, 17),
+                            np.linspace(2, 42, 6), indexing="ij")
+    points = np.column_stack([ax.ravel(), ay.ravel(), v.ravel()])
+    rates = np.column_stack([law(w, *points.T) for w in WHEELS])
+    return WearRateMap(points, rates, np.ones(points.shape[0]), WHEELS, tread_density=1150.0,
+                       radius=0.3, tread_width=0.2, land_ratio=0.7, sources=("test law",))
+
+
+def write_map(path: Path) -> Path:
+    from toolbox.files import write_netcdf
+    from wearmaps.datasets import wear_map_dataset
+
+    return write_netcdf(wear_map_dataset(wear_map()), path)
+
+
+#: Cycles: (speed [m/s], ax amplitude, ay amplitude [m/s2], ay period [s]): calm to severe.
+CYCLES = {"town": (12.0, 1.2, 1.5, 20.0), "rural": (22.0, 0.6, 1.8, 30.0),
+          "motorway": (33.0, 0.3, 0.6, 60.0), "hills": (18.0, 0.9, 2.8, 15.0),
+          "sport": (25.0, 1.5, 3.3, 12.0), "calm": (20.0, 0.2, 0.4, 40.0)}
+
+
+def motion(name: str, duration: float = 240.0, step: float = 0.5):
+    """(time, v, ax, ay) of a cycle: speed held about its mean, sine accelerations."""
+    v0, ax0, ay0, period = CYCLES[name]
+    t = np.arange(0.0, duration + step / 2, step)
+    w = 2 * np.pi / period
+    ax = ax0 * np.sin(0.5 * w * t)
+    v = v0 - ax0 / (0.5 * w) * np.cos(0.5 * w * t)  # dv/dt = ax
+    ay = ay0 * np.sin(w * t)
+    return t, v, ax, ay
+
+
+def write_route(folder: Path, name: str) -> Path:
+    t, v, ax, ay = motion(name)
+    path = folder / f"{name}.csv"
+    lines = ["time [s],v [m/s],ax [m/s2],ay [m/s2]"]
+    lines += [f"{a:.3f},{b:.5f},{c:.5f},{d:.5f}" for a, b, c, d in zip(t, v, ax, ay, strict=True)]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def true_rate(name: str) -> np.ndarray:
+    """The law integrated over a cycle's distance (trapezoids) [kg m-1], per wheel."""
+    t, v, ax, ay = motion(name)
+    out = []
+    for w in WHEELS:
+        mass_rate = law(w, ax, ay, v) * v
+        out.append(np.trapezoid(mass_rate, t) / np.trapezoid(v, t))
+    return np.array(out)
+
+
+def severity(name: str) -> float:
+    """Distance-weighted mean of hypot(ax, ay) over a cycle [m s-2]."""
+    t, v, ax, ay = motion(name)
+    return float(np.trapezoid(np.hypot(ax, ay) * v, t) / np.trapezoid(v, t))
+
+
+def write_wear_csv(folder: Path, cycles: list[str], factor, *, rng, noise: float,
+                   distance_km: float = 5000.0, surfaces: list[str] | None = None,
+                   abrasion: float = 1.7) -> tuple[Path, Path]:
+    """Measured wear of ``cycles`` (names of CYCLES, repeats allowed): the law's rate times
+    ``abrasion`` times ``factor(cycle index, cycle name, wheel)`` times lognormal noise of
+    ``noise``; the CSV in mg/km and its column map."""
+    lines = ["cycle,track,km,LF,RF,LR,RR" + (",surface" if surfaces else "")]
+    for i, name in enumerate(cycles):
+        rate = true_rate(name) * abrasion * np.array([factor(i, name, w) for w in WHEELS])
+        rate = rate * np.exp(rng.normal(0.0, noise, rate.size))
+        cells = ",".join(f"{r * 1e9:.3f}" for r in rate)
+        lines.append(f"c{i + 1}-{name},{name}.csv,{distance_km:g},{cells}"
+                     + (f",{surfaces[i]}" if surfaces else ""))
+    csv = folder / "wear.csv"
+    csv.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    cmap = folder / "wear_map.yaml"
+    cmap.write_text(
+        'cycle: {column: "cycle"}\ncycle_track: {column: "track"}\n'
+        'cycle_distance: {column: "km", unit: "km"}\n'
+        + ('cycle_surface: {column: "surface"}\n' if surfaces else "")
+        + "mass_loss_rate:\n" + "".join(
+            f'  - {{column: "{w}", wheel: {w}, unit: "mg/km"}}\n' for w in WHEELS),
+        encoding="utf-8")
+    for name in dict.fromkeys(cycles):
+        write_route(folder, name)
+    return csv, cmap
