@@ -123,19 +123,40 @@ def _is_track(path: Path) -> bool:
                      expected="a track file (docs/tracks.md) or a route .csv/.nc")
 
 
-def cycle_motion(path: Path, pieces: dict[str, Any]) -> dict[str, np.ndarray]:
+def cycle_motion(path: Path, pieces: dict[str, Any], scenario: Path | None = None
+                 ) -> dict[str, np.ndarray]:
     """(time, v, ax, ay) of a cycle [s, m s-1, m s-2, m s-2]: the car driven over a track
-    file, or a route as given."""
+    file, or a route as given.
+
+    A drive is cached (``scenario`` given) by a hash of the scenario, every file it names and
+    the track, so a second diagnosis of the same cycles does not drive them again.
+    """
     from scenarios.route_command import read_route
 
     if not _is_track(path):
         return read_route(path)
+    from parrt.testrig import cache_directory
     from scenarios.drive_command import run_drive
     from tracks import load_track
 
+    cached = None if scenario is None else \
+        cache_directory() / f"cycle_motion_{_digest(Path(scenario), [path])}.npz"
+    if cached is not None and cached.is_file():
+        try:
+            with np.load(cached) as stored:
+                return {key: stored[key] for key in ("time", "v", "ax", "ay")}
+        except (OSError, ValueError, KeyError):
+            pass  # unreadable: driven again
     run, _, _ = run_drive({**pieces, "track": load_track(path)})
-    return {"time": run["time"].values, "v": run["speed"].values, "ax": run["ax"].values,
-            "ay": run["ay"].values}
+    motion = {"time": run["time"].values, "v": run["speed"].values, "ax": run["ax"].values,
+              "ay": run["ay"].values}
+    if cached is not None:
+        from toolbox.files import atomic_output
+
+        cached.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_output(cached) as temporary, open(temporary, "wb") as handle:
+            np.savez(handle, **motion)
+    return motion
 
 
 def severity_and_speed(motion: dict[str, np.ndarray]) -> tuple[float, float]:
@@ -251,7 +272,7 @@ class Prediction:
 
 def predict(cycles: Cycles, pieces: dict[str, Any], *, method: str = "map", wear_map=None,
             workers: int = 1, progress: Progress | None = None,
-            source: str = "<recording>") -> Prediction:
+            source: str = "<recording>", scenario: Path | None = None) -> Prediction:
     """The model's wear rate per cycle and wheel (each distinct track driven once).
 
     Parameters
@@ -264,6 +285,8 @@ def predict(cycles: Cycles, pieces: dict[str, Any], *, method: str = "map", wear
         ``map`` (``wear_map`` needed) or ``direct``.
     wear_map
         A :class:`wearmaps.route.WearRateMap` for ``map``.
+    scenario
+        The scenario file, to cache the drives by (None: not cached).
     """
     from wearmaps.route import route_wear
 
@@ -298,7 +321,7 @@ def predict(cycles: Cycles, pieces: dict[str, Any], *, method: str = "map", wear
             rate = np.array([mass[list(WHEELS).index(w)] / length for w in cycles.wheels])
             outside = 0.0
         else:
-            motion = cycle_motion(track, pieces)
+            motion = cycle_motion(track, pieces, scenario)
             wear = route_wear(wear_map, motion["time"], motion["v"], motion["ax"], motion["ay"])
             length = float(wear["distance"])
             if not length > 0:

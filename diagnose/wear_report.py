@@ -208,7 +208,8 @@ def write(d: WearDiagnosis, prediction: Prediction, out: Path, *, recording: str
     figures = "".join(f"<h2>{html.escape(k)}</h2><img src='data:image/png;base64,{v}'/>"
                       for k, v in images.items())
     params = "".join(
-        f"<tr><td>{html.escape(k)}</td><td>{v['value']:.4g} {'' if v['unit'] == '1' else html.escape(v['unit'])}</td>"
+        f"<tr><td>{html.escape(k)}</td><td>{v['value']:.4g} "
+        f"{'' if v['unit'] == '1' else html.escape(v['unit'])}</td>"
         f"<td>{v['error']:.2g}</td></tr>" for k, v in {**d.calibration,
                                                         **d.parameters}.items())
     locations = "".join(

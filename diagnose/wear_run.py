@@ -69,7 +69,8 @@ def diagnose_wear_recording(rec: Recording, scenario: Path, pieces: dict[str, An
             extra["wear_map"] = f"{path} ({'cached' if cached else 'built'} from the "\
                 "scenario over the wear-map manoeuvres)"
     prediction = predict(cycles, pieces, method=method, wear_map=wear_map, workers=workers,
-                         progress=progress, source=rec.source)
+                         progress=progress, source=rec.source,
+                         scenario=Path(scenario))
     data, noise = wear_data(cycles, prediction, relative=relative, resolution=resolution,
                             attributes=dict(rec.dataset.attrs))
     result = diagnose_wear(data, noise, hypotheses=hypotheses)

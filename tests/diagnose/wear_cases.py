@@ -30,9 +30,12 @@ def wear_map():
     """A WearRateMap sampled from the law on a (ax, ay, v) grid covering the cycles."""
     from wearmaps.route import WearRateMap
 
-    ax, ay, v = np.meshgrid(np.linspace(-3, 3, 13), np.linspace(-4, 4, 17),
-                            np.linspace(2, 42, 6), indexing="ij")
-    points = np.column_stack([ax.ravel(), ay.ravel(), v.ravel()])
+    # scattered points, denser at small accelerations where the law curves most in log
+    # space (a regular grid is cospherical everywhere, which Delaunay triangulations and
+    # their point location handle slowly)
+    u = np.random.default_rng(0).uniform(-1.0, 1.0, (700, 3))
+    points = np.column_stack([2.6 * np.sign(u[:, 0]) * u[:, 0] ** 2,
+                              4.2 * np.sign(u[:, 1]) * u[:, 1] ** 2, 22.0 + 20.0 * u[:, 2]])
     rates = np.column_stack([law(w, *points.T) for w in WHEELS])
     return WearRateMap(points, rates, np.ones(points.shape[0]), WHEELS, tread_density=1150.0,
                        radius=0.3, tread_width=0.2, land_ratio=0.7, sources=("test law",))
