@@ -45,9 +45,9 @@ RELATIVE_NOISE = Parameter(
     "wear_relative_noise", "1", 0.005, 1.0,
     "relative standard error of a measured wear rate per wheel and cycle (weighing, tyre "
     "conditioning, the driver and the weather between repeats); default 0.10",
-    "repeatability of tyre-abrasion measurements by weighing, about 5-15 % between repeated "
-    "cycles (Grigoratos et al. 2018, Atmos. Env. 182, 200-212); the recording's attribute "
-    "wear_relative_noise, or the scatter of repeated cycles, overrides it")
+    "a stated default, of the order of the scatter between repeated road cycles weighed "
+    "tyre by tyre (an assumption, not a measured figure): the recording's attribute "
+    "wear_relative_noise, or the scatter of its repeated cycles, overrides it")
 WEIGHING_RESOLUTION = Parameter(
     "weighing_resolution", "kg", 0.0, 0.1,
     "standard error of weighing one tyre (or its mass loss); default 0.001 kg",

@@ -127,8 +127,6 @@ WEAR_HYPOTHESES: Registry[WearHypothesis] = Registry("wear hypothesis")
 
 _SCHALLAMACH = ("Schallamach and Turner (1960), The wear of slipping wheels, Wear 3, 1-25: wear "
                 "proportional to the frictional work")
-_GRIGORATOS = ("Grigoratos et al. (2018), Experimental investigation of tread wear and particle "
-               "emission from tyres with different treadwear marking, Atmos. Env. 182, 200-212")
 _VEITH = ("Veith (1992), A review of important factors affecting treadwear, Rubber Chem. "
           "Technol. 65, 601-659")
 _GILLESPIE = "Gillespie (1992), Fundamentals of Vehicle Dynamics, SAE"
@@ -180,10 +178,10 @@ def _severity(data: WearData, option: str) -> np.ndarray:
            "traction and the brake balance load the front or the rear tyres more than the "
            "vehicle file says, so both front wheels wear by a common factor more (ratio > 1) or "
            "less than both rear wheels.",
-           _GILLESPIE + ", ch. 3 (brake proportioning) and ch. 2 (traction); " + _GRIGORATOS
-           + " (mass loss measured per axle); ratio bounds a factor 5 either way",
+           _GILLESPIE + ", ch. 3 (brake proportioning) and ch. 2 (traction); ratio bounds a "
+           "factor 5 either way",
            (Parameter("front_rear_ratio", "1", 0.2, 5.0, "factor on the front wheels' wear "
-                      "over the rear wheels'", _GRIGORATOS),),
+                      "over the rear wheels'", _GILLESPIE),),
            (True,), _single, "the axle")
 def _axle(data: WearData, option: str) -> np.ndarray:
     sign = np.array([0.5 if w in FRONT else -0.5 for w in data.wheels])

@@ -15,6 +15,7 @@ from toolbox.parameter import Parameter
 
 def registries() -> dict[str, object]:
     """Every registry slot of physics and of the orchestration, by the YAML key that picks it."""
+    from diagnose.wear_hypotheses import WEAR_HYPOTHESES
     from parrt.footprint import FOOTPRINT_MODELS
     from parrt.friction import FRICTION_LAWS
     from parrt.wear import WEAR_LAWS
@@ -31,6 +32,7 @@ def registries() -> dict[str, object]:
         "run scenario, mileage.profile_feedback": PROFILE_FEEDBACK,
         "track file, sections[].kind": SECTION_KINDS,
         "parrt diagnose --effects (effects beyond the nominal car)": EFFECTS,
+        "parrt diagnose --effects, wear measurements (wear hypotheses)": WEAR_HYPOTHESES,
     }
 
 
@@ -104,6 +106,17 @@ def parameter_reference() -> str:
         out += [f"**`{name}`**: {effect.physics} Source: {effect.source}.", ""]
         if effect.parameters:
             out += [*_table(effect.parameters), ""]
+    from diagnose.wear import RELATIVE_NOISE, WEIGHING_RESOLUTION
+    from diagnose.wear_hypotheses import WEAR_HYPOTHESES
+
+    out += ["### Wear measurements: noise", "", *_table((RELATIVE_NOISE, WEIGHING_RESOLUTION)),
+            "", "### Wear measurements: hypotheses", "",
+            "Each is fitted jointly with the abrasion factor, a factor on the wear law's "
+            "coefficient (0.01 … 100).", ""]
+    for name, hypothesis in WEAR_HYPOTHESES.items():
+        out += [f"**`{name}`**: {hypothesis.physics} Source: {hypothesis.source}.", ""]
+        if hypothesis.parameters:
+            out += [*_table(hypothesis.parameters), ""]
     return "\n".join(out)
 
 

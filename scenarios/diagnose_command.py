@@ -4,6 +4,11 @@ differ, and what physics the model left out.
 The scenario is a drive scenario (``parrt drive``): the car, its tyre, the driver and the
 simulation settings; its track is not needed, the recording gives the path. Writes
 ``DIR/diagnosis.json``, ``DIR/diagnosis.nc`` and ``DIR/report.html`` (:mod:`diagnose.report`).
+
+A recording of wear measurements (mass loss per wheel and cycle, no time channel) is
+diagnosed against the wear chain instead (:mod:`diagnose.wear_run`, :mod:`diagnose.wear`):
+``--wear-map``, ``--wear-prediction``, ``--wear-noise`` and ``--weighing-resolution`` apply
+to it, and ``--effects`` names wear hypotheses (:mod:`diagnose.wear_hypotheses`).
 """
 
 from __future__ import annotations

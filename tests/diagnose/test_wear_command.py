@@ -155,3 +155,17 @@ def test_bad_wear_input_is_refused_with_exit_2(folder, tmp_path, capsys, case, e
     for piece in expected:
         assert piece in err, (piece, err)
     assert not (tmp_path / "out" / "diagnosis.json").exists()
+
+
+def test_the_shipped_example_reads_with_its_tracks_and_map():
+    from diagnose import load_recording
+    from diagnose.wear_prediction import given_map, read_cycles
+
+    folder = ROOT / "scenarios" / "recordings"
+    cycles = read_cycles(load_recording(folder / "example_wear.csv",
+                                        folder / "example_wear_map.yaml"))
+    assert len(cycles.labels) == 8 and all(t.is_file() for t in cycles.tracks)
+    assert cycles.wheels == ("LF", "RF", "LR", "RR")
+    # 10-200 mg/km per tyre: the order of a car's tyre abrasion on the road
+    assert np.all((cycles.rate > 10e-9) & (cycles.rate < 200e-9))
+    assert given_map(folder / "example_wear_map.nc").wheels == ("LF", "RF", "LR", "RR")

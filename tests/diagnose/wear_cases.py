@@ -1,11 +1,6 @@
-"""Synthetic wear measurements for the wear-diagnosis tests: an analytic wear law over
-(ax, ay, v), a small wear-rate map sampled from it, drive cycles as route CSVs, and measured
-wear made from the law with concealed factors.
-
-The law is ``rate_w = C_w (0.3 + (ay - s_w ay_0)^2 / a0^2 + ax^2 / a0^2) (1 + v / v0)`` with
-the outer wheels (``s_w``: +1 left, -1 right, so a left turn loads the right wheels) and the
-fronts ``C_w`` higher: smooth, positive, and with a different share per wheel in every cycle.
-"""
+"""Synthetic wear measurements for the wear-diagnosis tests: the analytic wear law of
+:mod:`diagnose.wear_synthetic` over (ax, ay, v), a small wear-rate map sampled from it, named
+drive cycles as route CSVs, and measured wear made from the law with concealed factors."""
 
 from __future__ import annotations
 
@@ -13,17 +8,10 @@ from pathlib import Path
 
 import numpy as np
 
-WHEELS = ("LF", "RF", "LR", "RR")
-SCALE = {"LF": 2.0e-8, "RF": 2.0e-8, "LR": 1.2e-8, "RR": 1.2e-8}  # kg/m
-SIDE = {"LF": 1.0, "RF": -1.0, "LR": 1.0, "RR": -1.0}
-A0, V0 = 2.0, 40.0
-
-
-def law(wheel: str, ax, ay, v):
-    """The concealed model's wear per unit length [kg m-1] of ``wheel`` at (ax, ay, v)."""
-    ax, ay, v = (np.asarray(x, dtype=float) for x in (ax, ay, v))
-    return SCALE[wheel] * (0.3 + ((ay + SIDE[wheel] * 0.25 * ay) ** 2 + ax ** 2) / A0 ** 2) \
-        * (1.0 + v / V0)
+from diagnose.wear_synthetic import WHEELS, law
+from diagnose.wear_synthetic import motion as cycle_motion
+from diagnose.wear_synthetic import severity as cycle_severity
+from diagnose.wear_synthetic import true_rate as cycle_rate
 
 
 def wear_map():
@@ -54,15 +42,9 @@ CYCLES = {"town": (12.0, 1.2, 1.5, 20.0), "rural": (22.0, 0.6, 1.8, 30.0),
           "sport": (25.0, 1.5, 3.3, 12.0), "calm": (20.0, 0.2, 0.4, 40.0)}
 
 
-def motion(name: str, duration: float = 240.0, step: float = 0.5):
-    """(time, v, ax, ay) of a cycle: speed held about its mean, sine accelerations."""
-    v0, ax0, ay0, period = CYCLES[name]
-    t = np.arange(0.0, duration + step / 2, step)
-    w = 2 * np.pi / period
-    ax = ax0 * np.sin(0.5 * w * t)
-    v = v0 - ax0 / (0.5 * w) * np.cos(0.5 * w * t)  # dv/dt = ax
-    ay = ay0 * np.sin(w * t)
-    return t, v, ax, ay
+def motion(name: str):
+    """(time, v, ax, ay) of a named cycle."""
+    return cycle_motion(*CYCLES[name])
 
 
 def write_route(folder: Path, name: str) -> Path:
@@ -75,19 +57,13 @@ def write_route(folder: Path, name: str) -> Path:
 
 
 def true_rate(name: str) -> np.ndarray:
-    """The law integrated over a cycle's distance (trapezoids) [kg m-1], per wheel."""
-    t, v, ax, ay = motion(name)
-    out = []
-    for w in WHEELS:
-        mass_rate = law(w, ax, ay, v) * v
-        out.append(np.trapezoid(mass_rate, t) / np.trapezoid(v, t))
-    return np.array(out)
+    """The law integrated over a named cycle's distance [kg m-1], per wheel."""
+    return cycle_rate(CYCLES[name])
 
 
 def severity(name: str) -> float:
-    """Distance-weighted mean of hypot(ax, ay) over a cycle [m s-2]."""
-    t, v, ax, ay = motion(name)
-    return float(np.trapezoid(np.hypot(ax, ay) * v, t) / np.trapezoid(v, t))
+    """Distance-weighted mean of hypot(ax, ay) over a named cycle [m s-2]."""
+    return cycle_severity(CYCLES[name])
 
 
 def write_wear_csv(folder: Path, cycles: list[str], factor, *, rng, noise: float,
