@@ -212,6 +212,11 @@ def candidates(data: WearData, names: list[str] | None) -> list[tuple[str, tuple
     for name in names or [n for n in WEAR_HYPOTHESES.names() if n != "none"]:
         hypothesis = WEAR_HYPOTHESES.get(name, key="--effects")
         for option in hypothesis.options(data):
+            columns = hypothesis.columns(data, option)[data.valid]
+            # a column constant over the measurements is the abrasion factor again (an axle
+            # share with one axle weighed, the severity of cycles all alike): not told apart
+            if columns.shape[0] < 2 or np.any(np.ptp(columns, axis=0) <= 1e-12):
+                continue
             label = f"{name}[{option}]" if option else name
             out.append((label, ((hypothesis, option),)))
     return out

@@ -52,6 +52,23 @@ def test_one_wheel_worn_more_is_named_with_its_factor():
     assert d.heldout_error_after < 1.5 < d.heldout_error_before
 
 
+def test_a_wheel_not_weighed_on_a_cycle_is_left_out_and_one_axle_alone_tells_no_share():
+    data, noise = _data(CYCLES, lambda i, n, w: 1.4 if w == "RR" else 1.0, 1)
+    measured = data.measured.copy()
+    measured[2, 1] = np.nan
+    sigma = data.sigma.copy()
+    sigma[2, 1] = np.nan
+    from dataclasses import replace
+
+    d = diagnose_wear(replace(data, measured=measured, sigma=sigma), noise)
+    assert d.mechanism == "wheel_factor" and "wheel_factor.factor[RR]" in d.parameters
+    assert np.isnan(d.z_before[2, 1])
+    rear = replace(data, wheels=("LR", "RR"), measured=data.measured[:, 2:],
+                   predicted=data.predicted[:, 2:], sigma=data.sigma[:, 2:])
+    tried = [r["hypothesis"] for r in diagnose_wear(rear, noise).ranking]
+    assert "axle_share" not in tried and "wheel_factor[RR]" in tried
+
+
 def test_a_severity_exponent_is_named_with_its_value():
     severity = {name: wc.severity(name) for name in CYCLES}
     centre = np.exp(np.mean(np.log(list(severity.values()))))
