@@ -488,6 +488,10 @@ def diagnose_wear(data: WearData, noise: Noise, *, hypotheses: list[str] | None 
             verdict = ("Consistent with the model: with " + k_text + ", the measured wear of "
                        f"every wheel and cycle lies within the noise ({stats}; noise "
                        f"{noise.source}).")
+            if dof >= 5 and chi2 / dof < 0.5:
+                verdict += (f" The scatter is {math.sqrt(chi2 / dof):.2g} times the noise "
+                            "assumed: a smaller noise (--wear-noise) would judge more "
+                            "sharply.")
     return WearDiagnosis(verdict, mechanism, outcome, locations, parameters, before, after,
                          calibration, noise, chi2, dof, p, ranking, found, data,
                          predicted_before, predicted_after, z_before, z_after)

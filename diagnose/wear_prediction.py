@@ -233,6 +233,10 @@ def scenario_map(scenario: Path, pieces: dict[str, Any], *, workers: int = 1,
     from wearmaps.datasets import wear_map_dataset
     from wearmaps.route import map_from_dataset
 
+    if pieces.get("tyre_file") is None:
+        raise InputError("building a wear map needs the tyre's parameter file, not only its "
+                         "table", file=scenario, key="tyre_table",
+                         expected="tyre: TYRE.yaml in the scenario, or --wear-map MAP.nc")
     path = cache_directory() / f"wear_map_{_digest(scenario, [MANOEUVRES])}.nc"
     if path.is_file():
         try:
