@@ -5,7 +5,8 @@ A cycle names its track (``cycle_track``, relative to the recording):
 - a **track file** (``.yaml`` with ``sections``): the car of the scenario is driven over it by
   its driver (``parrt drive`` machinery), and the car's own (v, ax, ay) is the cycle's motion;
 - a **route** (``.csv`` or ``.nc`` of time, v, ax, ay, as ``parrt route`` reads): a drive
-  cycle as recorded, used as it is.
+  cycle as recorded, used as it is; a CSV speed trace of time and v alone is a straight road
+  (:func:`logged_route`).
 
 Prediction (``prediction``):
 
@@ -131,10 +132,8 @@ def cycle_motion(path: Path, pieces: dict[str, Any], scenario: Path | None = Non
     A drive is cached (``scenario`` given) by a hash of the scenario, every file it names and
     the track, so a second diagnosis of the same cycles does not drive them again.
     """
-    from scenarios.route_command import read_route
-
     if not _is_track(path):
-        return read_route(path)
+        return logged_route(path)
     from parrt.testrig import cache_directory
     from scenarios.drive_command import run_drive
     from tracks import load_track
@@ -157,6 +156,41 @@ def cycle_motion(path: Path, pieces: dict[str, Any], scenario: Path | None = Non
         with atomic_output(cached) as temporary, open(temporary, "wb") as handle:
             np.savez(handle, **motion)
     return motion
+
+
+def logged_route(path: Path) -> dict[str, np.ndarray]:
+    """A route as logged (``parrt route``'s CSV or netCDF of time, v, ax, ay). A CSV speed
+    trace without ``ax`` and ``ay`` (a dynamometer cycle such as WLTC: ``time [s], v
+    [km/h]``) is read too: ax is the speed's rate of change (central differences after a
+    1 s running mean), ay is 0 (a straight road)."""
+    import tempfile
+
+    from scenarios.route_command import read_route
+
+    try:
+        return read_route(path)
+    except InputError as error:
+        if not (path.suffix.lower() == ".csv" and error.key in ("ax", "ay")
+                and str(error).find("no column") >= 0):
+            raise
+    lines = [line.rstrip("\r\n") for line in path.read_text(encoding="utf-8").splitlines()
+             if line.strip() and not line.lstrip().startswith("#")]
+    if any(name in lines[0] for name in ("ax", "ay")):
+        raise InputError("a speed trace has both ax and ay, or neither", file=path,
+                         key="ax", expected="time, v, ax, ay; or time and v alone")
+    lines = [lines[0] + ",ax [m/s2],ay [m/s2]"] + [line + ",0,0" for line in lines[1:]]
+    with tempfile.TemporaryDirectory() as folder:
+        copy = Path(folder) / path.name
+        copy.write_text("\n".join(lines) + "\n", encoding="utf-8")
+        try:
+            route = read_route(copy)
+        except InputError as error:
+            raise InputError(str(error).replace(str(copy), str(path)), file=None) from None
+    t, v = route["time"], route["v"]
+    half = int(round(0.5 / max(float(np.median(np.diff(t))), 1e-3)))
+    kernel = np.ones(2 * half + 1) / (2 * half + 1)
+    smooth = np.convolve(np.pad(v, half, mode="edge"), kernel, mode="valid")
+    return {"time": t, "v": v, "ax": np.gradient(smooth, t), "ay": np.zeros_like(v)}
 
 
 def severity_and_speed(motion: dict[str, np.ndarray]) -> tuple[float, float]:

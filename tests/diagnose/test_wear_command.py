@@ -169,3 +169,24 @@ def test_the_shipped_example_reads_with_its_tracks_and_map():
     # 10-200 mg/km per tyre: the order of a car's tyre abrasion on the road
     assert np.all((cycles.rate > 10e-9) & (cycles.rate < 200e-9))
     assert given_map(folder / "example_wear_map.nc").wheels == ("LF", "RF", "LR", "RR")
+
+
+def test_a_speed_trace_is_a_route_on_a_straight_road(tmp_path):
+    """A dynamometer cycle logged as time and speed alone: ax is the rate of change of the
+    speed after a running mean of 11 samples (1.1 s at 10 Hz), which scales a sine of
+    angular frequency w by sin(w T / 2) / (w T / 2); ay is 0."""
+    from diagnose.wear_prediction import logged_route
+
+    t = np.arange(0.0, 60.0, 0.1)
+    w, amplitude = 0.5, 2.0
+    v = 10.0 + amplitude * np.sin(w * t)
+    path = tmp_path / "trace.csv"
+    path.write_text("time [s],v [km/h]\n" + "".join(
+        f"{a:.2f},{b * 3.6:.6f}\n" for a, b in zip(t, v, strict=True)), encoding="utf-8")
+    route = logged_route(path)
+    window = 1.1
+    gain = np.sin(w * window / 2) / (w * window / 2)
+    inner = slice(20, -20)
+    expected = gain * amplitude * w * np.cos(w * t)
+    assert np.allclose(route["ax"][inner], expected[inner], atol=0.01 * amplitude * w)
+    assert np.all(route["ay"] == 0.0) and np.allclose(route["v"], v, atol=1e-5)
