@@ -185,7 +185,8 @@ def folds(n_cycles: int) -> list[np.ndarray]:
     return [np.arange(n_cycles)[i::k] for i in range(k)]
 
 
-def judge(data: WearData, name: str, entries) -> Hypothesis:
+def judge(data: WearData, name: str,
+          entries: tuple[tuple[WearHypothesis, str], ...]) -> Hypothesis:
     """Fit a hypothesis (with the calibration) on all cycles, and on each fold's others to
     predict its held-out cycles; the held-out normalised residuals and their RMS."""
     columns, bounds = _design(data, entries)

@@ -27,12 +27,15 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from diagnose.recording import Recording
 from toolbox.inputs import InputError
+
+if TYPE_CHECKING:
+    from wearmaps.route import WearRateMap
 
 Progress = Callable[[str, int, int], None]
 #: The manoeuvres a map is built from when none is given.
@@ -220,7 +223,7 @@ def _digest(scenario: Path, extra: list[Path]) -> str:
 
 
 def two_stage_lap(pieces: dict[str, Any], track_file: Path, workers: int,
-                  progress: Progress | None):
+                  progress: Progress | None) -> Any:
     """The two-stage wear run (car, then brush tyre per wheel) over a track file."""
     from scenarios.run_modes import COUPLING, WheelPool
     from tracks import load_track
@@ -237,7 +240,7 @@ def two_stage_lap(pieces: dict[str, Any], track_file: Path, workers: int,
             track_file)}, None, pool, progress)
 
 
-def map_from_lap(lap, tyre_file: Path, source: str):
+def map_from_lap(lap: Any, tyre_file: Path, source: str) -> WearRateMap:
     """A wear-rate map (:class:`wearmaps.route.WearRateMap`) from a two-stage lap."""
     from parrt.parameters import load_tyre
     from wearmaps.datasets import WHEELS
@@ -257,7 +260,7 @@ def map_from_lap(lap, tyre_file: Path, source: str):
 
 
 def scenario_map(scenario: Path, pieces: dict[str, Any], *, workers: int = 1,
-                 progress: Progress | None = None):
+                 progress: Progress | None = None) -> tuple[WearRateMap, Path, bool]:
     """The wear-rate map of the scenario's car and tyre over the wear-map manoeuvres, from the
     cache or built (one two-stage wear run) and cached; ``(map, path, from_cache)``."""
     import xarray as xr
@@ -286,7 +289,7 @@ def scenario_map(scenario: Path, pieces: dict[str, Any], *, workers: int = 1,
     return wear_map, path, False
 
 
-def given_map(path: Path):
+def given_map(path: Path) -> WearRateMap:
     """A wear-rate map from ``--wear-map`` (``wear_map.nc``, or a ``results.nc``)."""
     from scenarios.route_command import load_map
 

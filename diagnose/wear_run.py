@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from diagnose.recording import Recording
-from diagnose.wear import WearDiagnosis, diagnose_wear, measurement_noise
+from diagnose.wear import Noise, WearDiagnosis, diagnose_wear, measurement_noise
 from diagnose.wear_hypotheses import WearData
 from diagnose.wear_prediction import Cycles, Prediction, predict, read_cycles
 
@@ -27,7 +27,8 @@ def is_wear_recording(rec: Recording) -> bool:
 
 
 def wear_data(cycles: Cycles, prediction: Prediction, *, relative: float | None = None,
-              resolution: float | None = None, attributes: dict | None = None):
+              resolution: float | None = None, attributes: dict | None = None
+              ) -> tuple[WearData, Noise]:
     """The measured and predicted wear with its noise (:class:`WearData`, the noise)."""
     noise = measurement_noise(cycles.mass, tuple(str(t) for t in cycles.tracks), cycles.rate,
                               relative=relative, resolution=resolution,
