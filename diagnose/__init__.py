@@ -1,15 +1,23 @@
 """Diagnose: from the mismatch between simulation and recordings to missing physics.
 
 Recordings (docs/recordings.md): :class:`Recording`, :func:`load_recording`, the channel
-registry :data:`CHANNELS`.
+registry :data:`CHANNELS`. The names are imported on first use, so that a light submodule
+(the wear hypotheses' registry, which ``parrt list`` shows) does not bring in pandas and xarray.
 """
 
-from diagnose.adapters import load_csv, load_recording
-from diagnose.channels import CHANNELS, MAX_NAN_FRACTION, WHEELS, Channel, all_channels
-from diagnose.column_map import parse_column_map
-from diagnose.mdf import load_mdf
-from diagnose.recording import Recording, RecordingWarning, load_netcdf
+from importlib import import_module
 
-__all__ = ["CHANNELS", "MAX_NAN_FRACTION", "WHEELS", "Channel", "Recording", "RecordingWarning",
-           "all_channels", "load_csv", "load_mdf", "load_netcdf", "load_recording",
-           "parse_column_map"]
+_HOMES = {"load_csv": "adapters", "load_recording": "adapters", "CHANNELS": "channels",
+          "MAX_NAN_FRACTION": "channels", "WHEELS": "channels", "Channel": "channels",
+          "all_channels": "channels", "parse_column_map": "column_map", "load_mdf": "mdf",
+          "Recording": "recording", "RecordingWarning": "recording", "load_netcdf": "recording"}
+
+__all__ = sorted(_HOMES)
+
+
+def __getattr__(name: str):
+    if name in _HOMES:
+        value = getattr(import_module(f"diagnose.{_HOMES[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'diagnose' has no attribute {name!r}")
