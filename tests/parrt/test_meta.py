@@ -33,7 +33,8 @@ PACKAGES = ("parrt", "toolbox", "vehicle", "tracks", "wearmaps", "scenarios", "d
 # packages whose public functions must document every parameter
 DOCUMENTED = ("parrt", "toolbox")
 # registries by slot: those of physics must offer "none"; the others hold no physics to switch
-PHYSICS_SLOTS = {"friction law", "wear law", "footprint model", "profile feedback", "effect"}
+PHYSICS_SLOTS = {"friction law", "wear law", "footprint model", "profile feedback", "effect",
+                 "wear hypothesis"}
 OTHER_SLOTS = {
     "section kind": "track geometry (a track is made of sections; there is no track without)",
     "coupling mode": "how the car and its tyres are run together",
