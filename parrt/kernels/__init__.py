@@ -13,7 +13,9 @@ difference of nearly equal numbers.
 * :mod:`~parrt.kernels.neighbours`: the neighbour coupling's predictor;
 * :mod:`~parrt.kernels.patch`: one brush at the patch (footprint values where it is, its
   release, its end velocity);
-* :mod:`~parrt.kernels.brush`: one step of the brush layer;
+* :mod:`~parrt.kernels.brush_update`: one brush's update over a step or sub-step;
+* :mod:`~parrt.kernels.brush`: one step of the brush layer on one thread;
+* :mod:`~parrt.kernels.brush_rows`: the same step shared among threads (blocks of rows);
 * :mod:`~parrt.kernels.structure`: the ring and plate's Newmark step;
 * :mod:`~parrt.kernels.loop`: the time loop on imposed hub motion, on one thread or shared
   among several;
@@ -33,12 +35,10 @@ from __future__ import annotations
 from parrt.kernels.brush import (
     EDGE_SUBSTEPS,
     brush_layer_step,
-    layer_pool,
-    layer_rows,
     layer_step,
-    layer_sum,
     layer_work,
 )
+from parrt.kernels.brush_rows import layer_pool, layer_rows, layer_sum
 from parrt.kernels.friction import (
     COULOMB,
     HUEMER,

@@ -1,7 +1,9 @@
-"""numba kernels of the brush layer: one step of the brushes in the patch window.
+"""numba kernels of the brush layer on one thread: one step of the brushes in the patch window.
 
-Conventions: ISO 8855 axes at the contact centre (x forward, y left, z up); forces are those of
-the road on the tyre; SI units throughout. Twin: ``tests/reference/brush_numpy.py``.
+Each brush's update is :mod:`parrt.kernels.brush_update`'s, shared with the layer on several
+threads (:mod:`parrt.kernels.brush_rows`). Conventions: ISO 8855 axes at the contact centre
+(x forward, y left, z up); forces are those of the road on the tyre; SI units throughout.
+Twin: ``tests/reference/brush_numpy.py``.
 """
 
 from __future__ import annotations
@@ -9,64 +11,23 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from parrt.kernels.friction import (
-    log_speed_shape,
-    static_coefficient,
+from parrt.kernels.brush_update import (
+    EDGE_SUBSTEPS,
+    add_terms,
+    band_limits,
+    brush_substep,
+    brush_substeps,
+    close_slide,
+    neighbour_sums,
+    row_constants,
+    write_totals,
 )
-from parrt.kernels.layout import (
-    IN,
-    N_TOTALS,
-    OUT,
-    S_ADMITTANCE,
-    S_BASE_Y,
-    S_DRIVE,
-    S_DRIVE_X,
-    S_DRIVE_Y,
-    S_FACTOR,
-    S_GUESS,
-    S_H,
-    S_NORMAL,
-    S_UX,
-    S_UY,
-    S_VX,
-    S_VY,
-    S_X,
-    SLIDE_FIELDS,
-    SOLVE_WORK_FIELDS,
-    TOTAL_CONTACT,
-    TOTAL_DAMPING_POWER,
-    TOTAL_EXIT_ENERGY,
-    TOTAL_FRICTION_POWER,
-    TOTAL_FX,
-    TOTAL_FY,
-    TOTAL_FZ,
-    TOTAL_INPUT_POWER,
-    TOTAL_MX,
-    TOTAL_MZ,
-    TOTAL_NUMERICAL_POWER,
-    TOTAL_SLIDING,
-    TOTAL_WEAR_MASS,
-    UX,
-    UY,
-    VX,
-    VY,
-    W_MU,
-    W_SPEED,
-)
-from parrt.kernels.neighbours import (
-    mid_step_neighbours,
-)
-from parrt.kernels.patch import end_velocity, release_brush, row_values
-from parrt.kernels.solve import (
-    solve_sliding_batch,
-    solve_sliding_speed,
-)
-from parrt.kernels.wear import (
-    wear_mass_increment,
-)
+from parrt.kernels.friction import log_speed_shape
+from parrt.kernels.layout import SLIDE_FIELDS, SOLVE_WORK_FIELDS
+from parrt.kernels.neighbours import mid_step_neighbours
+from parrt.kernels.solve import solve_sliding_batch
 
-# the patch edges, where the pressure changes fastest, are sub-stepped this many times
-EDGE_SUBSTEPS = 2
+__all__ = ["EDGE_SUBSTEPS", "brush_layer_step", "layer_step", "layer_work"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -196,7 +157,7 @@ def layer_work(n_w, n_y):
         Rows.
     """
     capacity = n_w * n_y
-    return (np.empty((capacity, 2), dtype=np.int64), np.empty((SLIDE_FIELDS, capacity)),
+    return (np.empty((capacity, 3), dtype=np.int64), np.empty((SLIDE_FIELDS, capacity)),
             np.empty((SOLVE_WORK_FIELDS, capacity)), np.empty(capacity, dtype=np.int64))
 
 
@@ -251,757 +212,51 @@ def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, o
     theta_index, x_position, y_position = window
     (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
      contact_length) = footprint
-    mass, stiffness, damping, area, width, coupling = brushes
+    coupling = brushes[5]
     slip_x, slip_y, yaw_rate, rolling_speed, travel_speed = motion
-    friction_code, friction_params, friction_table, wear_code, wear_params, rho, land_ratio = laws
+    friction_code, friction_params, friction_table = laws[0], laws[1], laws[2]
     slide_index, slide, solve_work, pending = work
     member_x, member_travel, band_width = band
     n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
     coupled = coupling[0] > 0.0 or coupling[1] > 0.0
-    # per-row constants: the neighbour springs (two around, one per row beside) and the
-    # implicit update of a whole step
-    k_around_row = np.empty(n_y)
-    k_across_row = np.empty(n_y)
-    k_total_row = np.empty(n_y)
-    m_h_row = np.empty(n_y)
-    viscous_row = np.empty(n_y)
-    covered_row = np.empty(n_y)
-    for j in range(n_y):
-        k = stiffness[j]
-        k_around_row[j] = coupling[0] * k
-        k_across_row[j] = coupling[1] * k
-        k_total_row[j] = k
-        if coupled:
-            n_across = (1 if j > 0 else 0) + (1 if j < n_y - 1 else 0)
-            k_total_row[j] = k + 2 * k_around_row[j] + n_across * k_across_row[j]
-        m_h_row[j] = mass[j] / dt
-        viscous_row[j] = 0.5 * k_total_row[j] * dt + damping[j]
-        covered_row[j] = 0.0
-        if contact_length[j] > 0.0:
-            covered_row[j] = (area[j] / width[j]) * travel_speed / contact_length[j]
-    # sliding brushes of whole steps are collected and solved together (independent solves
-    # overlap in the processor), then finished
-    n_slide = 0
-    fx = 0.0
-    fy = 0.0
-    mz = 0.0
-    fz = 0.0
-    mx = 0.0
-    friction_energy = 0.0
-    damping_energy = 0.0
-    exit_energy = 0.0
-    numerical = 0.0
-    input_energy = 0.0
-    lost = 0.0
-    sliding = 0.0
-    contact = 0.0
+    rows = row_constants(brushes, contact_length, travel_speed, dt, n_y)
+    speed_shape = log_speed_shape(friction_code, friction_params)
+    band_low, band_high = band_limits(part, trail_edge, member_travel, band_width)
+    edges = (lead_edge, trail_edge, edge_band)
     travel = abs(rolling_speed) * dt
-    n_grid = pressure_grid.shape[0]
-    peak_z, bell_width = log_speed_shape(friction_code, friction_params)
-    band_low = np.inf
-    band_high = -np.inf
-    if part == 2:
-        for j in range(n_y):
-            band_low = min(band_low, trail_edge[j] - member_travel)
-            band_high = max(band_high, trail_edge[j] + band_width)
+    slides = (slide_index, slide)
+    # the brushes' terms summed in registers; the sliding brushes of whole steps are collected
+    # and solved together (independent solves overlap in the processor), then closed
+    sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    n_slide = 0
     for w in range(n_w):
         if part == 2 and not band_low < member_x[w] < band_high:
             continue
         i = theta_index[w]
         x_end = x_position[w]
         for j in range(n_y):
-            if part != 0:
-                in_band = (trail_edge[j] - member_travel < member_x[w]
-                           < trail_edge[j] + band_width)
-                if in_band != (part == 2):
-                    continue
-            if flags[i, j] == OUT and not (trail_edge[j] - travel < x_end
-                                           < lead_edge[j] + travel):
-                # out of the patch, and every position of this step is beyond its ends
+            n_sub = brush_substeps(part, flags[i, j], j, x_end, member_x[w], edges,
+                                   (member_travel, band_width), travel)
+            if n_sub == 0:
                 continue
-            y = y_position[j]
-            k = stiffness[j]
-            # on the pressure ramps at both ends the friction limit changes within a step
-            near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
-                         or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
-            n_sub = EDGE_SUBSTEPS if near_edge else 1
             h_sub = dt / n_sub
-            k_around = k_around_row[j]
-            k_across = k_across_row[j]
-            k_total = k_total_row[j]
-            around_x = 0.0
-            around_y = 0.0
-            across_x = 0.0
-            across_y = 0.0
-            have_neighbours = False
+            neighbours = (0.0, 0.0, 0.0, 0.0)
+            if coupled:
+                neighbours = neighbour_sums(old, w, j, n_w, n_y)
             for sub in range(n_sub):
                 # the brush moves through the patch at the rolling speed within the step
                 x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
-                x = x_step + 0.5 * rolling_speed * h_sub
-                base_x = slip_x - yaw_rate * y
-                # footprint pressure and friction factor, linearly interpolated in the row
-                position = (x - grid_x0) / grid_dx
-                k_low = int(np.floor(position))
-                if k_low < 0 or k_low >= n_grid - 1:
-                    nominal = 0.0
-                    factor = 0.0
-                else:
-                    frac = position - k_low
-                    nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
-                                                + frac * pressure_grid[k_low + 1, j])
-                    factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
-                        k_low + 1, j]
-                if nominal <= 0.0:
-                    if flags[i, j] != OUT:
-                        exit_energy += release_brush(
-                            kinematics, flags, pass_energy, i, j, k, mass[j], base_x,
-                            slip_y + yaw_rate * x)
-                    continue
-                if coupled and not have_neighbours:
-                    # Jacobi on the predicted deflections of the neighbours; the window
-                    # is consecutive around the belt, so its neighbours around are w -/+ 1
-                    have_neighbours = True
-                    if j > 0:
-                        across_x += old[w, j - 1, 0]
-                        across_y += old[w, j - 1, 1]
-                    if j < n_y - 1:
-                        across_x += old[w, j + 1, 0]
-                        across_y += old[w, j + 1, 1]
-                    if w > 0:
-                        around_x += old[w - 1, j, 0]
-                        around_y += old[w - 1, j, 1]
-                    if w < n_w - 1:
-                        around_x += old[w + 1, j, 0]
-                        around_y += old[w + 1, j, 1]
-                normal_force = nominal * area[j] / land_ratio
-                base_y = slip_y + yaw_rate * x
-                flag = flags[i, j]
-                u_x = kinematics[i, j, UX]
-                u_y = kinematics[i, j, UY]
-                v_x = kinematics[i, j, VX]
-                v_y = kinematics[i, j, VY]
-                h = h_sub
-                if flag == OUT:
-                    # entered during this step: only the time since it crossed the edge counts
-                    if rolling_speed > 0.0:
-                        h = min(h_sub, max((lead_edge[j] - x_step) / rolling_speed, 0.0))
-                    elif rolling_speed < 0.0:
-                        h = min(h_sub, max((trail_edge[j] - x_step) / rolling_speed, 0.0))
-                    h = max(h, 1e-3 * h_sub)
-                    if h < h_sub:
-                        x = x_step + 0.5 * rolling_speed * h
-                        nominal, factor = row_values(pressure_grid, factor_grid, grid_x0,
-                                                     grid_dx, pressure_scale, x, j)
-                        if nominal <= 0.0:
-                            continue
-                        normal_force = nominal * area[j] / land_ratio
-                        base_y = slip_y + yaw_rate * x
-                    u_x = 0.0
-                    u_y = 0.0
-                    v_x = base_x
-                    v_y = base_y
-                    pass_energy[i, j] = 0.0
-                # return mapping: the force that keeps the tip stuck, then the friction disc
-                if h == dt:
-                    m_h = m_h_row[j]
-                    viscous = viscous_row[j]
-                else:
-                    m_h = mass[j] / h
-                    viscous = 0.5 * k_total * h + damping[j]
-                admittance = m_h + viscous
-                drive_x = (m_h * v_x - k_total * u_x + k_around * around_x
-                           + k_across * across_x + viscous * base_x)
-                drive_y = (m_h * v_y - k_total * u_y + k_around * around_y
-                           + k_across * across_y + viscous * base_y)
-                # stick test on squares: the root (and its latency before the branch) only
-                # for the sliding brushes
-                drive2 = drive_x * drive_x + drive_y * drive_y
-                limit = static_coefficient(friction_code, friction_params, factor) * normal_force
-                sticks = drive2 <= limit * limit
-                drive = 0.0
-                if not sticks:
-                    # sliding, the inertia too goes by the trapezoidal rule: the step's
-                    # velocity is the mean of its start and end velocities
-                    drive_x += m_h * v_x
-                    drive_y += m_h * v_y
-                    admittance += m_h
-                    drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
-                if not sticks and n_sub == 1:
-                    # a whole step's slide: solved with the others after this loop
-                    slide_index[n_slide, 0] = i
-                    slide_index[n_slide, 1] = j
-                    slide[S_FACTOR, n_slide] = factor
-                    slide[S_NORMAL, n_slide] = normal_force
-                    slide[S_ADMITTANCE, n_slide] = admittance
-                    slide[S_DRIVE, n_slide] = drive
-                    slide[S_GUESS, n_slide] = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
-                    slide[S_DRIVE_X, n_slide] = drive_x
-                    slide[S_DRIVE_Y, n_slide] = drive_y
-                    slide[S_X, n_slide] = x
-                    slide[S_H, n_slide] = h
-                    slide[S_BASE_Y, n_slide] = base_y
-                    slide[S_VX, n_slide] = v_x
-                    slide[S_VY, n_slide] = v_y
-                    slide[S_UX, n_slide] = u_x
-                    slide[S_UY, n_slide] = u_y
+                deferred, terms = brush_substep(state, footprint, brushes, motion, laws, rows,
+                                                neighbours, slides, i, j, w, y_position[j],
+                                                x_step, h_sub, n_sub, dt, n_slide, speed_shape)
+                if deferred:
                     n_slide += 1
-                    continue
-                if sticks:
-                    new_vx = 0.0
-                    new_vy = 0.0
-                    force_x = -drive_x
-                    force_y = -drive_y
-                    speed = 0.0
-                    power = 0.0
-                else:
-                    guess = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
-                    speed, mu = solve_sliding_speed(
-                        friction_code, friction_params, friction_table, peak_z, bell_width,
-                        factor, normal_force, admittance, drive, guess)
-                    along_x = drive_x / drive
-                    along_y = drive_y / drive
-                    new_vx = speed * along_x
-                    new_vy = speed * along_y
-                    force_x = -mu * normal_force * along_x
-                    force_y = -mu * normal_force * along_y
-                    power = mu * normal_force * speed
-                    sliding += h
-                rate_x = new_vx - base_x
-                rate_y = new_vy - base_y
-                rate2 = rate_x * rate_x + rate_y * rate_y
-                end_vx, end_vy, lost_kinetic = end_velocity(sticks, new_vx, new_vy, v_x, v_y,
-                                                            base_x, base_y, mass[j])
-                numerical += lost_kinetic
-                kinematics[i, j, UX] = u_x + h * rate_x
-                kinematics[i, j, UY] = u_y + h * rate_y
-                kinematics[i, j, VX] = end_vx
-                kinematics[i, j, VY] = end_vy
-                flags[i, j] = IN
-                pass_energy[i, j] += power * h
-                dm = 0.0
-                if power > 0.0:
-                    dm = wear_mass_increment(wear_code, wear_params, power, normal_force,
-                                             area[j], width[j], speed, covered_row[j],
-                                             pass_energy[i, j], rho, h)
-                wear_mass[i, j] += dm
-                fx += force_x * h
-                fy += force_y * h
-                mz += (x * force_y - y * force_x) * h
-                fz += normal_force * h
-                mx += y * normal_force * h
-                friction_energy += power * h
-                damping_energy += damping[j] * rate2 * h
-                input_energy -= (force_x * base_x + force_y * base_y) * h
-                lost += dm
-                contact += h
-    solve_sliding_batch(friction_code, friction_params, friction_table, peak_z, bell_width,
-                        n_slide, slide, solve_work, pending)
-    # the brushes are closed as in the loop above, written out again: a shared function (not
-    # inlined) halves the layer's speed, its call paying reference counts on its arrays
+                sums = add_terms(sums, terms)
+    solve_sliding_batch(friction_code, friction_params, friction_table, speed_shape[0],
+                        speed_shape[1], n_slide, slide, solve_work, pending)
     for b in range(n_slide):
-        i = slide_index[b, 0]
-        j = slide_index[b, 1]
-        speed = solve_work[W_SPEED, b]
-        mu = solve_work[W_MU, b]
-        normal_force = slide[S_NORMAL, b]
-        drive = slide[S_DRIVE, b]
-        h = slide[S_H, b]
-        x = slide[S_X, b]
-        y = y_position[j]
-        v_x = slide[S_VX, b]
-        v_y = slide[S_VY, b]
-        base_x = slip_x - yaw_rate * y
-        base_y = slide[S_BASE_Y, b]
-        along_x = slide[S_DRIVE_X, b] / drive
-        along_y = slide[S_DRIVE_Y, b] / drive
-        new_vx = speed * along_x
-        new_vy = speed * along_y
-        force_x = -mu * normal_force * along_x
-        force_y = -mu * normal_force * along_y
-        power = mu * normal_force * speed
-        sliding += h
-        rate_x = new_vx - base_x
-        rate_y = new_vy - base_y
-        rate2 = rate_x * rate_x + rate_y * rate_y
-        end_vx, end_vy, lost_kinetic = end_velocity(False, new_vx, new_vy, v_x, v_y, base_x,
-                                                    base_y, mass[j])
-        numerical += lost_kinetic
-        kinematics[i, j, UX] = slide[S_UX, b] + h * rate_x
-        kinematics[i, j, UY] = slide[S_UY, b] + h * rate_y
-        kinematics[i, j, VX] = end_vx
-        kinematics[i, j, VY] = end_vy
-        flags[i, j] = IN
-        pass_energy[i, j] += power * h
-        dm = 0.0
-        if power > 0.0:
-            dm = wear_mass_increment(wear_code, wear_params, power, normal_force, area[j],
-                                     width[j], speed, covered_row[j], pass_energy[i, j], rho, h)
-        wear_mass[i, j] += dm
-        fx += force_x * h
-        fy += force_y * h
-        mz += (x * force_y - y * force_x) * h
-        fz += normal_force * h
-        mx += y * normal_force * h
-        friction_energy += power * h
-        damping_energy += damping[j] * rate2 * h
-        input_energy -= (force_x * base_x + force_y * base_y) * h
-        lost += dm
-        contact += h
-    totals[TOTAL_FX] = fx / dt
-    totals[TOTAL_FY] = fy / dt
-    totals[TOTAL_MZ] = mz / dt
-    totals[TOTAL_FZ] = fz / dt
-    totals[TOTAL_MX] = mx / dt
-    totals[TOTAL_FRICTION_POWER] = friction_energy / dt
-    totals[TOTAL_DAMPING_POWER] = damping_energy / dt
-    totals[TOTAL_EXIT_ENERGY] = exit_energy
-    totals[TOTAL_WEAR_MASS] = lost
-    totals[TOTAL_SLIDING] = sliding / dt
-    totals[TOTAL_CONTACT] = contact / dt
-    totals[TOTAL_INPUT_POWER] = input_energy / dt
-    totals[TOTAL_NUMERICAL_POWER] = numerical / dt
-
-
-@njit(cache=True, error_model="numpy")
-def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, motion, dt, laws,
-               old, pool, part, band):
-    """:func:`layer_step` for the rows of block ``group`` of ``n_groups`` only (rows
-    ``group n_y // n_groups`` up to ``(group + 1) n_y // n_groups``), their terms of the totals
-    recorded brush by brush in ``pool`` for :func:`layer_sum`.
-
-    Within a step every brush reads only its own state and the neighbours' predicted
-    deflections in ``old`` (written before the step), and writes only its own state and its
-    own records: groups of rows are independent, and ``n_groups`` threads may each advance
-    one at once (:func:`parrt.kernels.loop.advance_tyre_rank`). Each group solves its own
-    sliding brushes (the batch solve is per brush, whatever the batch). The arithmetic of a
-    brush is that of :func:`layer_step`, written out again (a shared function, not inlined,
-    halves the layer's speed).
-
-    Parameters
-    ----------
-    group, n_groups : int
-        Which group of rows, of how many.
-    state, window, footprint : tuple
-        As of :func:`layer_step`.
-    edge_band : float
-        Width of the sub-stepped band at each edge [m].
-    brushes, motion : tuple
-        As of :func:`layer_step`.
-    dt : float
-        Step [s].
-    laws : tuple
-        As of :func:`layer_step`.
-    old : float64[n_w, n_y, 2]
-        The neighbours' deflections [m].
-    pool : tuple
-        :func:`layer_pool` of the window and groups; the group's part is written.
-    part : int
-        Which brushes: 0 all, 1 outside the trailing band, 2 inside it.
-    band : tuple
-        As of :func:`layer_step`.
-    """
-    kinematics, flags, pass_energy, wear_mass = state
-    theta_index, x_position, y_position = window
-    (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
-     contact_length) = footprint
-    mass, stiffness, damping, area, width, coupling = brushes
-    slip_x, slip_y, yaw_rate, rolling_speed, travel_speed = motion
-    friction_code, friction_params, friction_table, wear_code, wear_params, rho, land_ratio = laws
-    slide_index, slide, solve_work, pending, record, used, deferred, slid = pool
-    member_x, member_travel, band_width = band
-    n_y = kinematics.shape[1]
-    n_w = theta_index.shape[0]
-    coupled = coupling[0] > 0.0 or coupling[1] > 0.0
-    # per-row constants: the neighbour springs (two around, one per row beside) and the
-    # implicit update of a whole step
-    k_around_row = np.empty(n_y)
-    k_across_row = np.empty(n_y)
-    k_total_row = np.empty(n_y)
-    m_h_row = np.empty(n_y)
-    viscous_row = np.empty(n_y)
-    covered_row = np.empty(n_y)
-    for j in range(n_y):
-        k = stiffness[j]
-        k_around_row[j] = coupling[0] * k
-        k_across_row[j] = coupling[1] * k
-        k_total_row[j] = k
-        if coupled:
-            n_across = (1 if j > 0 else 0) + (1 if j < n_y - 1 else 0)
-            k_total_row[j] = k + 2 * k_around_row[j] + n_across * k_across_row[j]
-        m_h_row[j] = mass[j] / dt
-        viscous_row[j] = 0.5 * k_total_row[j] * dt + damping[j]
-        covered_row[j] = 0.0
-        if contact_length[j] > 0.0:
-            covered_row[j] = (area[j] / width[j]) * travel_speed / contact_length[j]
-    travel = abs(rolling_speed) * dt
-    n_grid = pressure_grid.shape[0]
-    peak_z, bell_width = log_speed_shape(friction_code, friction_params)
-    band_low = np.inf
-    band_high = -np.inf
-    if part == 2:
-        for j in range(n_y):
-            band_low = min(band_low, trail_edge[j] - member_travel)
-            band_high = max(band_high, trail_edge[j] + band_width)
-    # the group takes a block of consecutive rows, its own brushes and records: a brush's
-    # state shares its cache line with the rows beside it, which another thread writing
-    # would take from this one's cache at every brush
-    row_low = (group * n_y) // n_groups
-    row_high = ((group + 1) * n_y) // n_groups
-    n_slide = 0
-    for w in range(n_w):
-        for j in range(row_low, row_high):
-            used[j, w] = 0
-            slid[j, w] = 0
-        if part == 2 and not band_low < member_x[w] < band_high:
-            continue
-        i = theta_index[w]
-        x_end = x_position[w]
-        for j in range(row_low, row_high):
-            if part != 0:
-                in_band = (trail_edge[j] - member_travel < member_x[w]
-                           < trail_edge[j] + band_width)
-                if in_band != (part == 2):
-                    continue
-            if flags[i, j] == OUT and not (trail_edge[j] - travel < x_end
-                                           < lead_edge[j] + travel):
-                # out of the patch, and every position of this step is beyond its ends
-                continue
-            y = y_position[j]
-            k = stiffness[j]
-            # on the pressure ramps at both ends the friction limit changes within a step
-            near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
-                         or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
-            n_sub = EDGE_SUBSTEPS if near_edge else 1
-            used[j, w] = n_sub
-            h_sub = dt / n_sub
-            k_around = k_around_row[j]
-            k_across = k_across_row[j]
-            k_total = k_total_row[j]
-            around_x = 0.0
-            around_y = 0.0
-            across_x = 0.0
-            across_y = 0.0
-            have_neighbours = False
-            for sub in range(n_sub):
-                for t in range(N_TOTALS):
-                    record[w, j, sub, t] = 0.0
-                # the brush moves through the patch at the rolling speed within the step
-                x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
-                x = x_step + 0.5 * rolling_speed * h_sub
-                base_x = slip_x - yaw_rate * y
-                # footprint pressure and friction factor, linearly interpolated in the row
-                position = (x - grid_x0) / grid_dx
-                k_low = int(np.floor(position))
-                if k_low < 0 or k_low >= n_grid - 1:
-                    nominal = 0.0
-                    factor = 0.0
-                else:
-                    frac = position - k_low
-                    nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
-                                                + frac * pressure_grid[k_low + 1, j])
-                    factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
-                        k_low + 1, j]
-                if nominal <= 0.0:
-                    if flags[i, j] != OUT:
-                        record[w, j, sub, TOTAL_EXIT_ENERGY] = release_brush(
-                            kinematics, flags, pass_energy, i, j, k, mass[j], base_x,
-                            slip_y + yaw_rate * x)
-                    continue
-                if coupled and not have_neighbours:
-                    # Jacobi on the predicted deflections of the neighbours; the window
-                    # is consecutive around the belt, so its neighbours around are w -/+ 1
-                    have_neighbours = True
-                    if j > 0:
-                        across_x += old[w, j - 1, 0]
-                        across_y += old[w, j - 1, 1]
-                    if j < n_y - 1:
-                        across_x += old[w, j + 1, 0]
-                        across_y += old[w, j + 1, 1]
-                    if w > 0:
-                        around_x += old[w - 1, j, 0]
-                        around_y += old[w - 1, j, 1]
-                    if w < n_w - 1:
-                        around_x += old[w + 1, j, 0]
-                        around_y += old[w + 1, j, 1]
-                normal_force = nominal * area[j] / land_ratio
-                base_y = slip_y + yaw_rate * x
-                flag = flags[i, j]
-                u_x = kinematics[i, j, UX]
-                u_y = kinematics[i, j, UY]
-                v_x = kinematics[i, j, VX]
-                v_y = kinematics[i, j, VY]
-                h = h_sub
-                if flag == OUT:
-                    # entered during this step: only the time since it crossed the edge counts
-                    if rolling_speed > 0.0:
-                        h = min(h_sub, max((lead_edge[j] - x_step) / rolling_speed, 0.0))
-                    elif rolling_speed < 0.0:
-                        h = min(h_sub, max((trail_edge[j] - x_step) / rolling_speed, 0.0))
-                    h = max(h, 1e-3 * h_sub)
-                    if h < h_sub:
-                        x = x_step + 0.5 * rolling_speed * h
-                        nominal, factor = row_values(pressure_grid, factor_grid, grid_x0,
-                                                     grid_dx, pressure_scale, x, j)
-                        if nominal <= 0.0:
-                            continue
-                        normal_force = nominal * area[j] / land_ratio
-                        base_y = slip_y + yaw_rate * x
-                    u_x = 0.0
-                    u_y = 0.0
-                    v_x = base_x
-                    v_y = base_y
-                    pass_energy[i, j] = 0.0
-                # return mapping: the force that keeps the tip stuck, then the friction disc
-                if h == dt:
-                    m_h = m_h_row[j]
-                    viscous = viscous_row[j]
-                else:
-                    m_h = mass[j] / h
-                    viscous = 0.5 * k_total * h + damping[j]
-                admittance = m_h + viscous
-                drive_x = (m_h * v_x - k_total * u_x + k_around * around_x
-                           + k_across * across_x + viscous * base_x)
-                drive_y = (m_h * v_y - k_total * u_y + k_around * around_y
-                           + k_across * across_y + viscous * base_y)
-                # stick test on squares: the root (and its latency before the branch) only
-                # for the sliding brushes
-                drive2 = drive_x * drive_x + drive_y * drive_y
-                limit = static_coefficient(friction_code, friction_params,
-                                           factor) * normal_force
-                sticks = drive2 <= limit * limit
-                drive = 0.0
-                if not sticks:
-                    # sliding, the inertia too goes by the trapezoidal rule: the step's
-                    # velocity is the mean of its start and end velocities
-                    drive_x += m_h * v_x
-                    drive_y += m_h * v_y
-                    admittance += m_h
-                    drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
-                if not sticks and n_sub == 1:
-                    # a whole step's slide: solved with the others after this loop
-                    slide_index[group, n_slide, 0] = i
-                    slide_index[group, n_slide, 1] = j
-                    slide_index[group, n_slide, 2] = w
-                    slide[group, S_FACTOR, n_slide] = factor
-                    slide[group, S_NORMAL, n_slide] = normal_force
-                    slide[group, S_ADMITTANCE, n_slide] = admittance
-                    slide[group, S_DRIVE, n_slide] = drive
-                    slide[group, S_GUESS, n_slide] = (np.sqrt(v_x * v_x + v_y * v_y)
-                                                      if flag == IN else 0.0)
-                    slide[group, S_DRIVE_X, n_slide] = drive_x
-                    slide[group, S_DRIVE_Y, n_slide] = drive_y
-                    slide[group, S_X, n_slide] = x
-                    slide[group, S_H, n_slide] = h
-                    slide[group, S_BASE_Y, n_slide] = base_y
-                    slide[group, S_VX, n_slide] = v_x
-                    slide[group, S_VY, n_slide] = v_y
-                    slide[group, S_UX, n_slide] = u_x
-                    slide[group, S_UY, n_slide] = u_y
-                    n_slide += 1
-                    continue
-                if sticks:
-                    new_vx = 0.0
-                    new_vy = 0.0
-                    force_x = -drive_x
-                    force_y = -drive_y
-                    speed = 0.0
-                    power = 0.0
-                else:
-                    guess = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
-                    speed, mu = solve_sliding_speed(
-                        friction_code, friction_params, friction_table, peak_z, bell_width,
-                        factor, normal_force, admittance, drive, guess)
-                    along_x = drive_x / drive
-                    along_y = drive_y / drive
-                    new_vx = speed * along_x
-                    new_vy = speed * along_y
-                    force_x = -mu * normal_force * along_x
-                    force_y = -mu * normal_force * along_y
-                    power = mu * normal_force * speed
-                    record[w, j, sub, TOTAL_SLIDING] = h
-                rate_x = new_vx - base_x
-                rate_y = new_vy - base_y
-                rate2 = rate_x * rate_x + rate_y * rate_y
-                end_vx, end_vy, lost_kinetic = end_velocity(sticks, new_vx, new_vy, v_x, v_y,
-                                                            base_x, base_y, mass[j])
-                record[w, j, sub, TOTAL_NUMERICAL_POWER] = lost_kinetic
-                kinematics[i, j, UX] = u_x + h * rate_x
-                kinematics[i, j, UY] = u_y + h * rate_y
-                kinematics[i, j, VX] = end_vx
-                kinematics[i, j, VY] = end_vy
-                if flags[i, j] != IN:
-                    flags[i, j] = IN
-                pass_energy[i, j] += power * h
-                dm = 0.0
-                if power > 0.0:
-                    dm = wear_mass_increment(wear_code, wear_params, power, normal_force,
-                                             area[j], width[j], speed, covered_row[j],
-                                             pass_energy[i, j], rho, h)
-                wear_mass[i, j] += dm
-                record[w, j, sub, TOTAL_FX] = force_x * h
-                record[w, j, sub, TOTAL_FY] = force_y * h
-                record[w, j, sub, TOTAL_MZ] = (x * force_y - y * force_x) * h
-                record[w, j, sub, TOTAL_FZ] = normal_force * h
-                record[w, j, sub, TOTAL_MX] = y * normal_force * h
-                record[w, j, sub, TOTAL_FRICTION_POWER] = power * h
-                record[w, j, sub, TOTAL_DAMPING_POWER] = damping[j] * rate2 * h
-                # x - y is x + (-y), to the bit
-                record[w, j, sub, TOTAL_INPUT_POWER] = -((force_x * base_x + force_y * base_y)
-                                                         * h)
-                record[w, j, sub, TOTAL_WEAR_MASS] = dm
-                record[w, j, sub, TOTAL_CONTACT] = h
-    solve_sliding_batch(friction_code, friction_params, friction_table, peak_z,
-                        bell_width, n_slide, slide[group], solve_work[group],
-                        pending[group])
-    # the group's sliding brushes closed as in the loop above, written out again
-    for b in range(n_slide):
-        i = slide_index[group, b, 0]
-        j = slide_index[group, b, 1]
-        w = slide_index[group, b, 2]
-        speed = solve_work[group, W_SPEED, b]
-        mu = solve_work[group, W_MU, b]
-        normal_force = slide[group, S_NORMAL, b]
-        drive = slide[group, S_DRIVE, b]
-        h = slide[group, S_H, b]
-        x = slide[group, S_X, b]
-        y = y_position[j]
-        v_x = slide[group, S_VX, b]
-        v_y = slide[group, S_VY, b]
-        base_x = slip_x - yaw_rate * y
-        base_y = slide[group, S_BASE_Y, b]
-        along_x = slide[group, S_DRIVE_X, b] / drive
-        along_y = slide[group, S_DRIVE_Y, b] / drive
-        new_vx = speed * along_x
-        new_vy = speed * along_y
-        force_x = -mu * normal_force * along_x
-        force_y = -mu * normal_force * along_y
-        power = mu * normal_force * speed
-        rate_x = new_vx - base_x
-        rate_y = new_vy - base_y
-        rate2 = rate_x * rate_x + rate_y * rate_y
-        end_vx, end_vy, lost_kinetic = end_velocity(False, new_vx, new_vy, v_x, v_y,
-                                                    base_x, base_y, mass[j])
-        kinematics[i, j, UX] = slide[group, S_UX, b] + h * rate_x
-        kinematics[i, j, UY] = slide[group, S_UY, b] + h * rate_y
-        kinematics[i, j, VX] = end_vx
-        kinematics[i, j, VY] = end_vy
-        if flags[i, j] != IN:
-            flags[i, j] = IN
-        pass_energy[i, j] += power * h
-        dm = 0.0
-        if power > 0.0:
-            dm = wear_mass_increment(wear_code, wear_params, power, normal_force,
-                                     area[j], width[j], speed, covered_row[j],
-                                     pass_energy[i, j], rho, h)
-        wear_mass[i, j] += dm
-        slid[j, w] = 1
-        deferred[w, j, TOTAL_FX] = force_x * h
-        deferred[w, j, TOTAL_FY] = force_y * h
-        deferred[w, j, TOTAL_MZ] = (x * force_y - y * force_x) * h
-        deferred[w, j, TOTAL_FZ] = normal_force * h
-        deferred[w, j, TOTAL_MX] = y * normal_force * h
-        deferred[w, j, TOTAL_FRICTION_POWER] = power * h
-        deferred[w, j, TOTAL_DAMPING_POWER] = damping[j] * rate2 * h
-        deferred[w, j, TOTAL_EXIT_ENERGY] = 0.0
-        deferred[w, j, TOTAL_WEAR_MASS] = dm
-        deferred[w, j, TOTAL_SLIDING] = h
-        deferred[w, j, TOTAL_CONTACT] = h
-        deferred[w, j, TOTAL_INPUT_POWER] = -((force_x * base_x + force_y * base_y) * h)
-        deferred[w, j, TOTAL_NUMERICAL_POWER] = lost_kinetic
-
-
-@njit(cache=True, error_model="numpy")
-def layer_sum(pool, dt, totals):
-    """The totals of a step whose rows :func:`layer_rows` advanced, summed in the order of
-    the one-thread kernel (:func:`layer_step`): the brushes' own terms column by column and
-    row by row, then the whole steps' slides in the order it collects them. Floating-point
-    addition is not associative; this order makes the totals those of one thread to the bit
-    (adding the +0.0 of a term a brush did not have changes no sum: none is ever -0.0).
-
-    Parameters
-    ----------
-    pool : tuple
-        :func:`layer_pool` the groups recorded into.
-    dt : float
-        Step [s].
-    totals : float64[N_TOTALS]
-        Out: the step's totals, as of :func:`brush_layer_step`.
-    """
-    record, used, deferred, slid = pool[4], pool[5], pool[6], pool[7]
-    n_y, n_w = used.shape
-    # thirteen running sums in registers, one per total (an array of sums would go through
-    # memory on every addition)
-    s0 = s1 = s2 = s3 = s4 = s5 = s6 = 0.0
-    s7 = s8 = s9 = s10 = s11 = s12 = 0.0
-    for column in range(n_w):
-        for row in range(n_y):
-            for stage in range(used[row, column]):
-                s0 += record[column, row, stage, 0]
-                s1 += record[column, row, stage, 1]
-                s2 += record[column, row, stage, 2]
-                s3 += record[column, row, stage, 3]
-                s4 += record[column, row, stage, 4]
-                s5 += record[column, row, stage, 5]
-                s6 += record[column, row, stage, 6]
-                s7 += record[column, row, stage, 7]
-                s8 += record[column, row, stage, 8]
-                s9 += record[column, row, stage, 9]
-                s10 += record[column, row, stage, 10]
-                s11 += record[column, row, stage, 11]
-                s12 += record[column, row, stage, 12]
-    for column in range(n_w):
-        for row in range(n_y):
-            if slid[row, column]:
-                s0 += deferred[column, row, 0]
-                s1 += deferred[column, row, 1]
-                s2 += deferred[column, row, 2]
-                s3 += deferred[column, row, 3]
-                s4 += deferred[column, row, 4]
-                s5 += deferred[column, row, 5]
-                s6 += deferred[column, row, 6]
-                s7 += deferred[column, row, 7]
-                s8 += deferred[column, row, 8]
-                s9 += deferred[column, row, 9]
-                s10 += deferred[column, row, 10]
-                s11 += deferred[column, row, 11]
-                s12 += deferred[column, row, 12]
-    sums = (s0, s1, s2, s3, s4, s5, s6, s7, s8, s9,
-            s10, s11, s12)
-    for field in range(N_TOTALS):
-        totals[field] = sums[field] / dt
-    totals[TOTAL_EXIT_ENERGY] = sums[TOTAL_EXIT_ENERGY]
-    totals[TOTAL_WEAR_MASS] = sums[TOTAL_WEAR_MASS]
-
-
-@njit(cache=True, error_model="numpy")
-def layer_pool(n_w, n_y, n_groups):
-    """Work arrays of :func:`layer_rows` and :func:`layer_sum` for a window of ``n_w`` by
-    ``n_y`` brushes shared among ``n_groups`` groups of rows.
-
-    Parameters
-    ----------
-    n_w
-        Brushes of the window around the belt.
-    n_y
-        Rows.
-    n_groups
-        Groups of rows, one per thread.
-
-    Returns
-    -------
-    tuple
-        Per group: the sliding brushes' indices (``i, j, w``), fields
-        (:data:`~parrt.kernels.layout.SLIDE_FIELDS`), solve work and pending list; per
-        brush of the window: its terms of the totals by sub-step, how many sub-steps it
-        recorded, the terms of its whole step's slide and whether it had one.
-    """
-    capacity = n_w * ((n_y + n_groups - 1) // n_groups)
-    return (np.empty((n_groups, capacity, 3), dtype=np.int64),
-            np.empty((n_groups, SLIDE_FIELDS, capacity)),
-            np.empty((n_groups, SOLVE_WORK_FIELDS, capacity)),
-            np.empty((n_groups, capacity), dtype=np.int64),
-            np.empty((n_w, n_y, EDGE_SUBSTEPS, N_TOTALS)),
-            np.zeros((n_y, n_w), dtype=np.int64),
-            np.empty((n_w, n_y, N_TOTALS)),
-            np.zeros((n_y, n_w), dtype=np.int8))
+        i, j, w, terms = close_slide(state, brushes, laws, rows[5], slides, solve_work,
+                                     y_position, slip_x, yaw_rate, b)
+        sums = add_terms(sums, terms)
+    write_totals(sums, dt, totals)

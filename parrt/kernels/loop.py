@@ -9,13 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from parrt.kernels.brush import (
-    layer_pool,
-    layer_rows,
-    layer_step,
-    layer_sum,
-    layer_work,
-)
+from parrt.kernels.brush import layer_step, layer_work
+from parrt.kernels.brush_rows import layer_pool, layer_rows, layer_sum
 from parrt.kernels.layout import (
     N_STRUCTURE,
     N_TOTALS,
@@ -318,7 +313,7 @@ def threads_work(n_theta, n_y, window_half_length, rolling_radius, n_threads):
         the barrier's counters (:func:`~parrt.kernels.sync.barrier`), the window, the
         neighbours' predicted deflections, the step's ``(slip_x, slip_y, yaw_rate,
         rolling_speed, travel)`` and the brush layer's records
-        (:func:`~parrt.kernels.brush.layer_pool`); with the trailing band sub-stepped, the
+        (:func:`~parrt.kernels.brush_rows.layer_pool`); with the trailing band sub-stepped, the
         window's positions at a sub-step's end, the deflections the rest of the patch sees and
         its records (:func:`band_step`).
     """
@@ -346,9 +341,9 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
 
     Each step thread 0 moves the belt, places the window and predicts the neighbours'
     deflections; at a :func:`~parrt.kernels.sync.barrier` every thread advances its group of
-    rows (:func:`~parrt.kernels.brush.layer_rows`, block ``rank`` of consecutive rows);
+    rows (:func:`~parrt.kernels.brush_rows.layer_rows`, block ``rank`` of consecutive rows);
     at a second, thread 0 sums the totals in the one-thread order
-    (:func:`~parrt.kernels.brush.layer_sum`) and steps the structure, the others already
+    (:func:`~parrt.kernels.brush_rows.layer_sum`) and steps the structure, the others already
     waiting for the next step. With the trailing band sub-stepped (``band_substeps`` > 1 and
     coupled brushes) the sequence is :func:`band_step`'s, each of its brush layers shared
     the same way (two barriers a sub-step). Runs without the GIL, from as
