@@ -1,8 +1,10 @@
-"""numba kernels of the brush layer on one thread: one step of the brushes in the patch window.
+"""numba kernels of the brush layer: one step of the brushes in the patch window.
 
-Each brush's update is :mod:`parrt.kernels.brush_update`'s, shared with the layer on several
-threads (:mod:`parrt.kernels.brush_rows`). Conventions: ISO 8855 axes at the contact centre
-(x forward, y left, z up); forces are those of the road on the tyre; SI units throughout.
+The brush update is written once, in :func:`advance_rows`, which advances a block of rows and
+either sums their terms of the step's totals (:func:`layer_step`, one thread) or records them
+brush by brush (:func:`parrt.kernels.brush_rows.layer_rows`, several threads, summed in the same
+order by :func:`parrt.kernels.brush_rows.layer_sum`). Conventions: ISO 8855 axes at the contact
+centre (x forward, y left, z up); forces are those of the road on the tyre; SI units throughout.
 Twin: ``tests/reference/brush_numpy.py``.
 """
 
@@ -15,19 +17,47 @@ from parrt.kernels.brush_update import (
     EDGE_SUBSTEPS,
     add_terms,
     band_limits,
-    brush_substep,
-    brush_substeps,
-    close_slide,
-    neighbour_sums,
+    close_brush,
     row_constants,
+    with_wear,
     write_totals,
 )
-from parrt.kernels.friction import log_speed_shape
-from parrt.kernels.layout import SLIDE_FIELDS, SOLVE_WORK_FIELDS
+from parrt.kernels.friction import log_speed_shape, static_coefficient
+from parrt.kernels.layout import (
+    IN,
+    N_TOTALS,
+    OUT,
+    S_ADMITTANCE,
+    S_BASE_Y,
+    S_DRIVE,
+    S_DRIVE_X,
+    S_DRIVE_Y,
+    S_FACTOR,
+    S_GUESS,
+    S_H,
+    S_NORMAL,
+    S_UX,
+    S_UY,
+    S_VX,
+    S_VY,
+    S_X,
+    SLIDE_FIELDS,
+    SOLVE_WORK_FIELDS,
+    TOTAL_EXIT_ENERGY,
+    TOTAL_WEAR_MASS,
+    UX,
+    UY,
+    VX,
+    VY,
+    W_MU,
+    W_SPEED,
+)
 from parrt.kernels.neighbours import mid_step_neighbours
-from parrt.kernels.solve import solve_sliding_batch
+from parrt.kernels.patch import release_brush, row_values
+from parrt.kernels.solve import solve_sliding_batch, solve_sliding_speed
+from parrt.kernels.wear import wear_mass_increment
 
-__all__ = ["EDGE_SUBSTEPS", "brush_layer_step", "layer_step", "layer_work"]
+__all__ = ["EDGE_SUBSTEPS", "advance_rows", "brush_layer_step", "layer_step", "layer_work"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -147,7 +177,8 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
 
 @njit(cache=True, error_model="numpy")
 def layer_work(n_w, n_y):
-    """Work arrays of :func:`layer_step` for a window of ``n_w`` by ``n_y`` brushes.
+    """Work arrays of :func:`layer_step` for a window of ``n_w`` by ``n_y`` brushes: those of
+    :func:`advance_rows` for one group of rows that sums its terms (the records unused).
 
     Parameters
     ----------
@@ -157,8 +188,10 @@ def layer_work(n_w, n_y):
         Rows.
     """
     capacity = n_w * n_y
-    return (np.empty((capacity, 3), dtype=np.int64), np.empty((SLIDE_FIELDS, capacity)),
-            np.empty((SOLVE_WORK_FIELDS, capacity)), np.empty(capacity, dtype=np.int64))
+    return (np.empty((1, capacity, 3), dtype=np.int64), np.empty((1, SLIDE_FIELDS, capacity)),
+            np.empty((1, SOLVE_WORK_FIELDS, capacity)), np.empty((1, capacity), dtype=np.int64),
+            np.empty((1, 1, 1, N_TOTALS)), np.zeros((1, 1), dtype=np.int64),
+            np.zeros((1, 1), dtype=np.int8))
 
 
 @njit(cache=True, error_model="numpy")
@@ -200,7 +233,7 @@ def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, o
     totals : float64[N_TOTALS]
         Out: the step's totals, as of :func:`brush_layer_step`.
     work : tuple
-        ``(slide_index, slide, solve_work, pending)``, :func:`layer_work`.
+        :func:`layer_work` of the window.
     part : int
         Which brushes: 0 all, 1 outside the trailing band, 2 inside it.
     band : tuple
@@ -208,55 +241,299 @@ def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, o
         whole step [m], and how far behind [m] and before [m] its row's trailing edge a brush
         is in the band.
     """
+    advance_rows(0, 1, state, window, footprint, edge_band, brushes, motion, dt, laws, old, work,
+                 part, band, False, totals)
+
+
+@njit(cache=True, error_model="numpy")
+def advance_rows(group, n_groups, state, window, footprint, edge_band, brushes, motion, dt, laws,
+                 old, pool, part, band, recording, totals):
+    """Advance the brushes of block ``group`` of ``n_groups`` of rows (rows
+    ``group n_y // n_groups`` up to ``(group + 1) n_y // n_groups``) by one step, as
+    :func:`brush_layer_step` documents; sum their terms of the totals into ``totals``, or,
+    ``recording``, record them brush by brush in ``pool`` for
+    :func:`parrt.kernels.brush_rows.layer_sum`.
+
+    Within a step every brush reads only its own state and the neighbours' predicted
+    deflections in ``old`` (written before the step), and writes only its own state and its
+    own records: groups of rows are independent, and ``n_groups`` threads may each advance one
+    at once (:func:`parrt.kernels.loop.advance_tyre_rank`). Each group solves its own sliding
+    brushes (the batch solve is per brush, whatever the batch).
+
+    Parameters
+    ----------
+    group, n_groups : int
+        Which group of rows, of how many.
+    state, window, footprint : tuple
+        As of :func:`layer_step`.
+    edge_band : float
+        Width of the sub-stepped band at each edge [m].
+    brushes, motion : tuple
+        As of :func:`layer_step`.
+    dt : float
+        Step [s].
+    laws : tuple
+        As of :func:`layer_step`.
+    old : float64[n_w, n_y, 2]
+        The neighbours' deflections [m].
+    pool : tuple
+        ``(slide_index, slide, solve_work, pending, record, used, slid)``:
+        :func:`parrt.kernels.brush_rows.layer_pool` of the window and groups (the group's part
+        is written), or :func:`layer_work` for one group that does not record.
+    part : int
+        Which brushes: 0 all, 1 outside the trailing band, 2 inside it.
+    band : tuple
+        As of :func:`layer_step`.
+    recording : bool
+        Record the brushes' terms in ``pool`` (``totals`` untouched) instead of summing them
+        into ``totals``.
+    totals : float64[N_TOTALS]
+        Out, unless ``recording``: the step's totals, as of :func:`brush_layer_step`.
+    """
     kinematics, flags, pass_energy, wear_mass = state
     theta_index, x_position, y_position = window
     (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
      contact_length) = footprint
-    coupling = brushes[5]
+    mass, stiffness, damping, area, width, coupling = brushes
     slip_x, slip_y, yaw_rate, rolling_speed, travel_speed = motion
-    friction_code, friction_params, friction_table = laws[0], laws[1], laws[2]
-    slide_index, slide, solve_work, pending = work
+    friction_code, friction_params, friction_table, wear_code, wear_params, rho, land_ratio = laws
+    slide_index, slide, solve_work, pending, record, used, slid = pool
     member_x, member_travel, band_width = band
     n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
     coupled = coupling[0] > 0.0 or coupling[1] > 0.0
-    rows = row_constants(brushes, contact_length, travel_speed, dt, n_y)
-    speed_shape = log_speed_shape(friction_code, friction_params)
-    band_low, band_high = band_limits(part, trail_edge, member_travel, band_width)
-    edges = (lead_edge, trail_edge, edge_band)
+    (k_around_row, k_across_row, k_total_row, m_h_row, viscous_row,
+     covered_row) = row_constants(brushes, contact_length, travel_speed, dt, n_y)
     travel = abs(rolling_speed) * dt
-    slides = (slide_index, slide)
-    # the brushes' terms summed in registers; the sliding brushes of whole steps are collected
-    # and solved together (independent solves overlap in the processor), then closed
+    n_grid = pressure_grid.shape[0]
+    peak_z, bell_width = log_speed_shape(friction_code, friction_params)
+    band_low, band_high = band_limits(part, trail_edge, member_travel, band_width)
+    # the group takes a block of consecutive rows, its own brushes and records: a brush's
+    # state shares its cache line with the rows beside it, which another thread writing
+    # would take from this one's cache at every brush
+    row_low = (group * n_y) // n_groups
+    row_high = ((group + 1) * n_y) // n_groups
+    # one thread sums the brushes' terms in registers; threads record them
     sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    released = 0.0
     n_slide = 0
     for w in range(n_w):
+        if recording:
+            for j in range(row_low, row_high):
+                used[j, w] = 0
+                slid[j, w] = 0
         if part == 2 and not band_low < member_x[w] < band_high:
             continue
         i = theta_index[w]
         x_end = x_position[w]
-        for j in range(n_y):
-            n_sub = brush_substeps(part, flags[i, j], j, x_end, member_x[w], edges,
-                                   (member_travel, band_width), travel)
-            if n_sub == 0:
+        for j in range(row_low, row_high):
+            if part != 0:
+                in_band = (trail_edge[j] - member_travel < member_x[w]
+                           < trail_edge[j] + band_width)
+                if in_band != (part == 2):
+                    continue
+            if flags[i, j] == OUT and not (trail_edge[j] - travel < x_end
+                                           < lead_edge[j] + travel):
+                # out of the patch, and every position of this step is beyond its ends
                 continue
+            y = y_position[j]
+            k = stiffness[j]
+            # on the pressure ramps at both ends the friction limit changes within a step
+            near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
+                         or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
+            n_sub = EDGE_SUBSTEPS if near_edge else 1
+            if recording:
+                used[j, w] = n_sub
             h_sub = dt / n_sub
-            neighbours = (0.0, 0.0, 0.0, 0.0)
-            if coupled:
-                neighbours = neighbour_sums(old, w, j, n_w, n_y)
+            k_around = k_around_row[j]
+            k_across = k_across_row[j]
+            k_total = k_total_row[j]
+            around_x = 0.0
+            around_y = 0.0
+            across_x = 0.0
+            across_y = 0.0
+            have_neighbours = False
             for sub in range(n_sub):
+                if recording:
+                    for t in range(N_TOTALS):
+                        record[w, j, sub, t] = 0.0
                 # the brush moves through the patch at the rolling speed within the step
                 x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
-                deferred, terms = brush_substep(state, footprint, brushes, motion, laws, rows,
-                                                neighbours, slides, i, j, w, y_position[j],
-                                                x_step, h_sub, n_sub, dt, n_slide, speed_shape)
-                if deferred:
+                x = x_step + 0.5 * rolling_speed * h_sub
+                base_x = slip_x - yaw_rate * y
+                # footprint pressure and friction factor, linearly interpolated in the row
+                position = (x - grid_x0) / grid_dx
+                k_low = int(np.floor(position))
+                if k_low < 0 or k_low >= n_grid - 1:
+                    nominal = 0.0
+                    factor = 0.0
+                else:
+                    frac = position - k_low
+                    nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
+                                                + frac * pressure_grid[k_low + 1, j])
+                    factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
+                        k_low + 1, j]
+                if nominal <= 0.0:
+                    if flags[i, j] != OUT:
+                        energy = release_brush(kinematics, flags, pass_energy, i, j, k, mass[j],
+                                               base_x, slip_y + yaw_rate * x)
+                        if recording:
+                            record[w, j, sub, TOTAL_EXIT_ENERGY] = energy
+                        else:
+                            released += energy
+                    continue
+                if coupled and not have_neighbours:
+                    # Jacobi on the predicted deflections of the neighbours; the window
+                    # is consecutive around the belt, so its neighbours around are w -/+ 1
+                    have_neighbours = True
+                    if j > 0:
+                        across_x += old[w, j - 1, 0]
+                        across_y += old[w, j - 1, 1]
+                    if j < n_y - 1:
+                        across_x += old[w, j + 1, 0]
+                        across_y += old[w, j + 1, 1]
+                    if w > 0:
+                        around_x += old[w - 1, j, 0]
+                        around_y += old[w - 1, j, 1]
+                    if w < n_w - 1:
+                        around_x += old[w + 1, j, 0]
+                        around_y += old[w + 1, j, 1]
+                normal_force = nominal * area[j] / land_ratio
+                base_y = slip_y + yaw_rate * x
+                flag = flags[i, j]
+                u_x = kinematics[i, j, UX]
+                u_y = kinematics[i, j, UY]
+                v_x = kinematics[i, j, VX]
+                v_y = kinematics[i, j, VY]
+                h = h_sub
+                if flag == OUT:
+                    # entered during this step: only the time since it crossed the edge counts
+                    if rolling_speed > 0.0:
+                        h = min(h_sub, max((lead_edge[j] - x_step) / rolling_speed, 0.0))
+                    elif rolling_speed < 0.0:
+                        h = min(h_sub, max((trail_edge[j] - x_step) / rolling_speed, 0.0))
+                    h = max(h, 1e-3 * h_sub)
+                    if h < h_sub:
+                        x = x_step + 0.5 * rolling_speed * h
+                        nominal, factor = row_values(pressure_grid, factor_grid, grid_x0,
+                                                     grid_dx, pressure_scale, x, j)
+                        if nominal <= 0.0:
+                            continue
+                        normal_force = nominal * area[j] / land_ratio
+                        base_y = slip_y + yaw_rate * x
+                    u_x = 0.0
+                    u_y = 0.0
+                    v_x = base_x
+                    v_y = base_y
+                    pass_energy[i, j] = 0.0
+                # return mapping: the force that keeps the tip stuck, then the friction disc
+                if h == dt:
+                    m_h = m_h_row[j]
+                    viscous = viscous_row[j]
+                else:
+                    m_h = mass[j] / h
+                    viscous = 0.5 * k_total * h + damping[j]
+                admittance = m_h + viscous
+                drive_x = (m_h * v_x - k_total * u_x + k_around * around_x
+                           + k_across * across_x + viscous * base_x)
+                drive_y = (m_h * v_y - k_total * u_y + k_around * around_y
+                           + k_across * across_y + viscous * base_y)
+                # stick test on squares: the root (and its latency before the branch) only
+                # for the sliding brushes
+                drive2 = drive_x * drive_x + drive_y * drive_y
+                limit = static_coefficient(friction_code, friction_params,
+                                           factor) * normal_force
+                sticks = drive2 <= limit * limit
+                drive = 0.0
+                if not sticks:
+                    # sliding, the inertia too goes by the trapezoidal rule: the step's
+                    # velocity is the mean of its start and end velocities
+                    drive_x += m_h * v_x
+                    drive_y += m_h * v_y
+                    admittance += m_h
+                    drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
+                if not sticks and n_sub == 1:
+                    # a whole step's slide: solved with the others after this loop
+                    slide_index[group, n_slide, 0] = i
+                    slide_index[group, n_slide, 1] = j
+                    slide_index[group, n_slide, 2] = w
+                    slide[group, S_FACTOR, n_slide] = factor
+                    slide[group, S_NORMAL, n_slide] = normal_force
+                    slide[group, S_ADMITTANCE, n_slide] = admittance
+                    slide[group, S_DRIVE, n_slide] = drive
+                    slide[group, S_GUESS, n_slide] = (np.sqrt(v_x * v_x + v_y * v_y)
+                                                      if flag == IN else 0.0)
+                    slide[group, S_DRIVE_X, n_slide] = drive_x
+                    slide[group, S_DRIVE_Y, n_slide] = drive_y
+                    slide[group, S_X, n_slide] = x
+                    slide[group, S_H, n_slide] = h
+                    slide[group, S_BASE_Y, n_slide] = base_y
+                    slide[group, S_VX, n_slide] = v_x
+                    slide[group, S_VY, n_slide] = v_y
+                    slide[group, S_UX, n_slide] = u_x
+                    slide[group, S_UY, n_slide] = u_y
                     n_slide += 1
-                sums = add_terms(sums, terms)
-    solve_sliding_batch(friction_code, friction_params, friction_table, speed_shape[0],
-                        speed_shape[1], n_slide, slide, solve_work, pending)
+                    continue
+                speed = 0.0
+                mu = 0.0
+                if not sticks:
+                    guess = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
+                    speed, mu = solve_sliding_speed(
+                        friction_code, friction_params, friction_table, peak_z, bell_width,
+                        factor, normal_force, admittance, drive, guess)
+                # the brush's new state, its wear and its terms of the totals
+                end_state, power, terms = close_brush(sticks, speed, mu, normal_force, drive_x,
+                                                      drive_y, drive, (u_x, u_y, v_x, v_y),
+                                                      base_x, base_y, h, x, y, mass[j],
+                                                      damping[j])
+                kinematics[i, j, UX], kinematics[i, j, UY] = end_state[0], end_state[1]
+                kinematics[i, j, VX], kinematics[i, j, VY] = end_state[2], end_state[3]
+                if flags[i, j] != IN:
+                    flags[i, j] = IN
+                pass_energy[i, j] += power * h
+                if power > 0.0:
+                    terms = with_wear(terms, wear_mass_increment(
+                        wear_code, wear_params, power, normal_force, area[j], width[j], speed,
+                        covered_row[j], pass_energy[i, j], rho, h))
+                wear_mass[i, j] += terms[TOTAL_WEAR_MASS]
+                if recording:
+                    for t in range(N_TOTALS):
+                        record[w, j, sub, t] = terms[t]
+                else:
+                    sums = add_terms(sums, terms)
+    solve_sliding_batch(friction_code, friction_params, friction_table, peak_z,
+                        bell_width, n_slide, slide[group], solve_work[group],
+                        pending[group])
+    # the whole steps' slides closed, by the same arithmetic as the brushes above
     for b in range(n_slide):
-        i, j, w, terms = close_slide(state, brushes, laws, rows[5], slides, solve_work,
-                                     y_position, slip_x, yaw_rate, b)
-        sums = add_terms(sums, terms)
-    write_totals(sums, dt, totals)
+        i = slide_index[group, b, 0]
+        j = slide_index[group, b, 1]
+        w = slide_index[group, b, 2]
+        speed = solve_work[group, W_SPEED, b]
+        normal_force = slide[group, S_NORMAL, b]
+        h = slide[group, S_H, b]
+        end_state, power, terms = close_brush(
+            False, speed, solve_work[group, W_MU, b], normal_force, slide[group, S_DRIVE_X, b],
+            slide[group, S_DRIVE_Y, b], slide[group, S_DRIVE, b],
+            (slide[group, S_UX, b], slide[group, S_UY, b], slide[group, S_VX, b],
+             slide[group, S_VY, b]), slip_x - yaw_rate * y_position[j],
+            slide[group, S_BASE_Y, b], h, slide[group, S_X, b], y_position[j], mass[j],
+            damping[j])
+        kinematics[i, j, UX], kinematics[i, j, UY] = end_state[0], end_state[1]
+        kinematics[i, j, VX], kinematics[i, j, VY] = end_state[2], end_state[3]
+        if flags[i, j] != IN:
+            flags[i, j] = IN
+        pass_energy[i, j] += power * h
+        if power > 0.0:
+            terms = with_wear(terms, wear_mass_increment(
+                wear_code, wear_params, power, normal_force, area[j], width[j], speed,
+                covered_row[j], pass_energy[i, j], rho, h))
+        wear_mass[i, j] += terms[TOTAL_WEAR_MASS]
+        if recording:
+            slid[j, w] = 1
+            for t in range(N_TOTALS):
+                record[w, j, EDGE_SUBSTEPS, t] = terms[t]
+        else:
+            sums = add_terms(sums, terms)
+    if not recording:
+        write_totals(sums, released, dt, totals)

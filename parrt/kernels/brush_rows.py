@@ -14,22 +14,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from parrt.kernels.brush_update import (
-    EDGE_SUBSTEPS,
-    add_terms,
-    band_limits,
-    brush_substep,
-    brush_substeps,
-    close_slide,
-    neighbour_sums,
-    recorded_terms,
-    row_constants,
-    store_terms,
-    write_totals,
-)
-from parrt.kernels.friction import log_speed_shape
-from parrt.kernels.layout import N_TOTALS, SLIDE_FIELDS, SOLVE_WORK_FIELDS
-from parrt.kernels.solve import solve_sliding_batch
+from parrt.kernels.brush import advance_rows
+from parrt.kernels.brush_update import EDGE_SUBSTEPS, add_terms, write_totals
+from parrt.kernels.layout import N_TOTALS, SLIDE_FIELDS, SOLVE_WORK_FIELDS, TOTAL_EXIT_ENERGY
 
 
 @njit(cache=True, error_model="numpy")
@@ -70,65 +57,8 @@ def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, mo
     band : tuple
         As of :func:`~parrt.kernels.brush.layer_step`.
     """
-    kinematics, flags, pass_energy, wear_mass = state
-    theta_index, x_position, y_position = window
-    (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
-     contact_length) = footprint
-    coupling = brushes[5]
-    slip_x, slip_y, yaw_rate, rolling_speed, travel_speed = motion
-    friction_code, friction_params, friction_table = laws[0], laws[1], laws[2]
-    slide_index, slide, solve_work, pending, record, used, deferred, slid = pool
-    member_x, member_travel, band_width = band
-    n_y = kinematics.shape[1]
-    n_w = theta_index.shape[0]
-    coupled = coupling[0] > 0.0 or coupling[1] > 0.0
-    rows = row_constants(brushes, contact_length, travel_speed, dt, n_y)
-    speed_shape = log_speed_shape(friction_code, friction_params)
-    band_low, band_high = band_limits(part, trail_edge, member_travel, band_width)
-    edges = (lead_edge, trail_edge, edge_band)
-    travel = abs(rolling_speed) * dt
-    slides = (slide_index[group], slide[group])
-    # the group takes a block of consecutive rows, its own brushes and records: a brush's
-    # state shares its cache line with the rows beside it, which another thread writing
-    # would take from this one's cache at every brush
-    row_low = (group * n_y) // n_groups
-    row_high = ((group + 1) * n_y) // n_groups
-    n_slide = 0
-    for w in range(n_w):
-        for j in range(row_low, row_high):
-            used[j, w] = 0
-            slid[j, w] = 0
-        if part == 2 and not band_low < member_x[w] < band_high:
-            continue
-        i = theta_index[w]
-        x_end = x_position[w]
-        for j in range(row_low, row_high):
-            n_sub = brush_substeps(part, flags[i, j], j, x_end, member_x[w], edges,
-                                   (member_travel, band_width), travel)
-            if n_sub == 0:
-                continue
-            used[j, w] = n_sub
-            h_sub = dt / n_sub
-            neighbours = (0.0, 0.0, 0.0, 0.0)
-            if coupled:
-                neighbours = neighbour_sums(old, w, j, n_w, n_y)
-            for sub in range(n_sub):
-                # the brush moves through the patch at the rolling speed within the step
-                x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
-                deferred_slide, terms = brush_substep(state, footprint, brushes, motion, laws,
-                                                      rows, neighbours, slides, i, j, w,
-                                                      y_position[j], x_step, h_sub, n_sub, dt,
-                                                      n_slide, speed_shape)
-                if deferred_slide:
-                    n_slide += 1
-                store_terms(record, w, j, sub, terms)
-    solve_sliding_batch(friction_code, friction_params, friction_table, speed_shape[0],
-                        speed_shape[1], n_slide, slides[1], solve_work[group], pending[group])
-    for b in range(n_slide):
-        i, j, w, terms = close_slide(state, brushes, laws, rows[5], slides, solve_work[group],
-                                     y_position, slip_x, yaw_rate, b)
-        slid[j, w] = 1
-        store_terms(deferred, w, j, 0, terms)
+    advance_rows(group, n_groups, state, window, footprint, edge_band, brushes, motion, dt,
+                 laws, old, pool, part, band, True, np.empty(0))
 
 
 @njit(cache=True, error_model="numpy")
@@ -149,18 +79,26 @@ def layer_sum(pool, dt, totals):
     totals : float64[N_TOTALS]
         Out: the step's totals, as of :func:`~parrt.kernels.brush.brush_layer_step`.
     """
-    record, used, deferred, slid = pool[4], pool[5], pool[6], pool[7]
+    record, used, slid = pool[4], pool[5], pool[6]
     n_y, n_w = used.shape
     sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    for column in range(n_w):
-        for row in range(n_y):
-            for stage in range(used[row, column]):
-                sums = add_terms(sums, recorded_terms(record, column, row, stage))
-    for column in range(n_w):
-        for row in range(n_y):
-            if slid[row, column]:
-                sums = add_terms(sums, recorded_terms(deferred, column, row, 0))
-    write_totals(sums, dt, totals)
+    # first the sub-steps of the brushes (stages below EDGE_SUBSTEPS), then the whole steps'
+    # slides (stage EDGE_SUBSTEPS)
+    for slides in range(2):
+        for column in range(n_w):
+            for row in range(n_y):
+                low = EDGE_SUBSTEPS if slides else 0
+                high = EDGE_SUBSTEPS + slid[row, column] if slides else used[row, column]
+                for stage in range(low, high):
+                    sums = add_terms(sums, (
+                        record[column, row, stage, 0], record[column, row, stage, 1],
+                        record[column, row, stage, 2], record[column, row, stage, 3],
+                        record[column, row, stage, 4], record[column, row, stage, 5],
+                        record[column, row, stage, 6], record[column, row, stage, 7],
+                        record[column, row, stage, 8], record[column, row, stage, 9],
+                        record[column, row, stage, 10], record[column, row, stage, 11],
+                        record[column, row, stage, 12]))
+    write_totals(sums, sums[TOTAL_EXIT_ENERGY], dt, totals)
 
 
 @njit(cache=True, error_model="numpy")
@@ -182,15 +120,14 @@ def layer_pool(n_w, n_y, n_groups):
     tuple
         Per group: the sliding brushes' indices (``i, j, w``), fields
         (:data:`~parrt.kernels.layout.SLIDE_FIELDS`), solve work and pending list; per
-        brush of the window: its terms of the totals by sub-step, how many sub-steps it
-        recorded, the terms of its whole step's slide and whether it had one.
+        brush of the window: its terms of the totals by sub-step and, after them, of its whole
+        step's slide; how many sub-steps it recorded and whether it had a whole step's slide.
     """
     capacity = n_w * ((n_y + n_groups - 1) // n_groups)
     return (np.empty((n_groups, capacity, 3), dtype=np.int64),
             np.empty((n_groups, SLIDE_FIELDS, capacity)),
             np.empty((n_groups, SOLVE_WORK_FIELDS, capacity)),
             np.empty((n_groups, capacity), dtype=np.int64),
-            np.empty((n_w, n_y, EDGE_SUBSTEPS, N_TOTALS)),
+            np.empty((n_w, n_y, EDGE_SUBSTEPS + 1, N_TOTALS)),
             np.zeros((n_y, n_w), dtype=np.int64),
-            np.empty((n_w, n_y, 1, N_TOTALS)),
             np.zeros((n_y, n_w), dtype=np.int8))

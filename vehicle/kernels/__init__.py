@@ -229,6 +229,7 @@ from vehicle.kernels.layout import (  # noqa: F401 (re-exported)
     WHEEL_CHANNELS,
 )
 from vehicle.kernels.loop import (  # noqa: F401 (re-exported)
+    _record,  # the recorded row, which the replay of diagnose.kernels writes too
     new_loop,
     run_steps,
     simulate,
