@@ -26,10 +26,10 @@ def run_two_stage(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence
                   rows: int | None = None,
                   progress: Callable[[str, int, int], None] | None = None,
                   echo: Callable[[str], None] | None = None) -> PipelineRun:
-    """The two-stage chain on the same inputs, for comparison with :func:`run_coupled`: the
-    car on table tyres, then each wheel's hub history (up to ``until`` [s]) on the brush tyre
-    (:func:`parrt.simulate.simulate_history`, Fx tracked), one wheel after the other on this
-    core. Parameters as :func:`run_coupled`."""
+    """The two-stage chain on the same inputs, for comparison with
+    :func:`scenarios.coupled.run_coupled`: the car on table tyres, then each wheel's hub history (up
+    to ``until`` [s]) on the brush tyre (:func:`parrt.simulate.simulate_history`, Fx tracked), one
+    wheel after the other on this core. Parameters as :func:`scenarios.coupled.run_coupled`."""
     from parrt import __version__
     from parrt.simulate import simulate_history
     from vehicle.datasets import to_dataset

@@ -3,7 +3,7 @@
 The table holds the steady forces of the road on the tyre (ISO 8855, contact centre) over slip
 ratio, slip angle, vertical load and camber, and the relaxation lengths over load. Inside the
 vehicle loop the slip quantities come from tyre deflection states (first-order lag with the
-relaxation lengths), so nothing divides by speed (:func:`vehicle.kernels.tyre_forces`).
+relaxation lengths), so nothing divides by speed (:func:`vehicle.kernels.vehicle_forces`).
 
 Between the grid points the forces are interpolated by bicubic Hermite polynomials in slip ratio
 and slip angle, with the slopes at the points of the shape-preserving piecewise cubic (PCHIP,

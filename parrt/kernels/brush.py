@@ -79,20 +79,20 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     step's forces depend on (footprint pressure, friction limit, base velocity, lever arms) is
     taken at the brush's position at mid-step. The update is second order in the step, stores
     the elastic and (sliding) kinetic energy exactly, and loses only the kinetic energy of
-    tips that friction catches (:func:`end_velocity`), reported as numerical power so that
-    the energy balance closes. Neighbour coupling is implicit in the brush's own
-    deflection and explicit in its neighbours' (Jacobi), taken at mid-step as predicted from
-    the step's start, ``u + dt/2 (v - v_base)``. Brushes near the patch edges, within
+    tips that friction catches (:func:`~parrt.kernels.patch.end_velocity`), reported as numerical
+    power so that the energy balance closes. Neighbour coupling is implicit in the brush's own
+    deflection and explicit in its neighbours' (Jacobi), taken at mid-step as predicted from the
+    step's start, ``u + dt/2 (v - v_base)``. Brushes near the patch edges, within
     ``edge_band`` inside a row's leading or trailing edge, are advanced in ``EDGE_SUBSTEPS``
     sub-steps at their own positions: there the friction limit changes within a step, and at
     the trailing edge the brushes snap back. Stick/slip is a return mapping on the friction
     disc: with the tip stuck, the implicit update gives the force needed to stick; when that
     exceeds ``mu_s F_n`` the brush slides with ``mu_d(p, s) F_n`` opposite the sliding
-    velocity, the speed ``s`` solving the same implicit update (:func:`sliding_speed`). A
-    brush whose mid-step position has entered the patch starts undeformed with its tip moving
-    with its base and is advanced only for the time since it crossed the edge (from the middle
-    of that time); a brush whose mid-step position has left releases its elastic and vibration
-    energy (:func:`release_brush`) and starts anew.
+    velocity, the speed ``s`` solving the same implicit update
+    (:func:`~parrt.kernels.solve.solve_sliding_speed`). A brush whose mid-step position has entered
+    the patch starts undeformed with its tip moving with its base and is advanced only for the time
+    since it crossed the edge (from the middle of that time); a brush whose mid-step position has
+    left releases its elastic and vibration energy (:func:`release_brush`) and starts anew.
 
     The brushes of a step are independent (the neighbours enter through their predicted
     deflections), which the evaluation uses: the sliding brushes of whole steps are collected
@@ -119,7 +119,7 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     pressure_grid : float64[n_x, n_y]
         Nominal contact pressure on the footprint grid [Pa].
     factor_grid : float64[n_x, n_y]
-        :func:`pressure_factor_grid` of the pressure grid.
+        :func:`~parrt.kernels.friction.pressure_factor_grid` of the pressure grid.
     grid_x0, grid_dx : float
         First abscissa and spacing of the footprint grid [m].
     pressure_scale : float
@@ -146,12 +146,12 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
     dt : float
         Step [s].
     friction_code, wear_code : int
-        Law codes (:data:`parrt.kernels.friction.FRICTION_CODES`,
-        :data:`parrt.kernels.wear.WEAR_CODES`).
+        Law codes (:data:`parrt.law_codes.FRICTION_CODES`,
+        :data:`parrt.law_codes.WEAR_CODES`).
     friction_params, wear_params : float64[:]
         Their packed parameters (:meth:`parrt.laws.Law.pack`).
     friction_table : float64[:, 2]
-        :func:`friction_table` of the friction law.
+        :func:`~parrt.kernels.friction.friction_table` of the friction law.
     rho, land_ratio : float
         Tread density [kg/m3]; rubber share of the nominal area [-].
     old : float64[n_w, n_y, 2]

@@ -174,8 +174,8 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
         Neighbour springs around and across as fractions of a brush's own stiffness [-]
         (:func:`parrt.grid.coupling_ratios`).
     friction_code, wear_code : int
-        Law codes (:data:`parrt.kernels.friction.FRICTION_CODES`,
-        :data:`parrt.kernels.wear.WEAR_CODES`).
+        Law codes (:data:`parrt.law_codes.FRICTION_CODES`,
+        :data:`parrt.law_codes.WEAR_CODES`).
     friction_params : float64[:]
         Packed friction law parameters (:meth:`parrt.laws.Law.pack`).
     friction_table : float64[:, 2]

@@ -22,15 +22,16 @@ from parrt.kernels.layout import (
 def neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position, slip_x,
                          slip_y, yaw_rate, ahead_band, ahead_out, member_x, trail_edge,
                          member_travel, band_width, near_band):
-    """The neighbours' deflections a sub-step of the trailing band sees (:func:`advance_tyre`).
+    """The neighbours' deflections a sub-step of the trailing band sees
+    (:func:`~parrt.kernels.loop.advance_tyre`).
 
     Each window brush's deflection is carried ahead at its velocity relative to its base by
     ``ahead_band`` [s] if it is in the band (its state is that of the band's sub-step) and by
     ``ahead_out`` [s] if not (its state is still that of the step's start); brushes out of
     the patch count as undeformed. ``x_mid`` are the window's positions at the sub-step's
     middle [m]; ``member_x``, ``member_travel``, ``band_width`` decide membership as in
-    :func:`layer_step`. With ``near_band`` only the columns of the window within one brush of
-    the band are predicted (all the band's sub-steps need).
+    :func:`~parrt.kernels.brush.layer_step`. With ``near_band`` only the columns of the window
+    within one brush of the band are predicted (all the band's sub-steps need).
 
     Parameters
     ----------
@@ -91,9 +92,9 @@ def neighbour_prediction(old, kinematics, flags, theta_index, x_mid, y_position,
 @njit(cache=True, error_model="numpy")
 def mid_step_neighbours(old, kinematics, flags, theta_index, x_position, y_position, slip_x,
                         slip_y, yaw_rate, rolling_speed, dt, trail_edge, x_mid):
-    """The neighbours' deflections of a whole step (:func:`layer_step`): each brush's state at
-    the step's start carried to mid-step, ``u + dt/2 (v - v_base)`` (exact for a brush that
-    stays stuck: Jacobi with this predictor lags by the step squared, not by the step).
+    """The neighbours' deflections of a whole step (:func:`~parrt.kernels.brush.layer_step`): each
+    brush's state at the step's start carried to mid-step, ``u + dt/2 (v - v_base)`` (exact for a
+    brush that stays stuck: Jacobi with this predictor lags by the step squared, not by the step).
     ``x_mid`` is work space of the window's length.
 
     Parameters

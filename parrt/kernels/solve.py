@@ -49,9 +49,9 @@ def sliding_speed(code, params, table, factor, normal_force, admittance, drive, 
 
     Halley's iteration in ``z = ln s`` (rubber friction laws are smooth in the logarithm of
     speed; Savkoor's is a Gaussian there, evaluated in closed form, Huemer's comes from its
-    :func:`friction_table`; the residual's second derivative is as cheap as its first, and the
-    cubic convergence saves about one iteration in three), Newton's step where Halley's
-    denominator is not positive, from the brush's previous sliding speed, or else from the
+    :func:`~parrt.kernels.friction.friction_table`; the residual's second derivative is as cheap as
+    its first, and the cubic convergence saves about one iteration in three), Newton's step where
+    Halley's denominator is not positive, from the brush's previous sliding speed, or else from the
     speed the static coefficient alone would give, kept by bisection inside the bracket
     ``[s_hi e^-60, s_hi]`` with ``s_hi = drive/admittance``, which holds a root whenever the
     brush slides (``drive`` exceeds the static limit) and the law's coefficient at the
@@ -64,7 +64,7 @@ def sliding_speed(code, params, table, factor, normal_force, admittance, drive, 
     Parameters
     ----------
     code : int
-        Friction law (:data:`parrt.kernels.friction.FRICTION_CODES`).
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`).
     params : float64[:]
         Packed law parameters.
     table : float64[:, 2]
@@ -114,7 +114,7 @@ def solve_sliding_speed(code, params, table, peak_z, width, factor, normal_force
     Parameters
     ----------
     code : int
-        Friction law (:data:`parrt.kernels.friction.FRICTION_CODES`).
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`).
     params : float64[:]
         Packed law parameters.
     table : float64[:, 2]
@@ -251,7 +251,7 @@ def solve_sliding_batch(code, params, table, peak_z, width, n, inputs, work, pen
     Parameters
     ----------
     code : int
-        Friction law (:data:`parrt.kernels.friction.FRICTION_CODES`).
+        Friction law (:data:`parrt.law_codes.FRICTION_CODES`).
     params : float64[:]
         Packed law parameters.
     table : float64[:, 2]

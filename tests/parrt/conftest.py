@@ -26,3 +26,9 @@ def analytic_tyre(reference_tyre: TyreParameters) -> TyreParameters:
     return (reference_tyre.replace(neighbour_coupling=0.0, tan_delta=0.0)
             .with_law("friction", "coulomb", mu_s=1.0, mu_d=1.0)
             .with_law("footprint", "parabolic", half_length=0.07))
+
+
+@pytest.fixture(scope="session")
+def tyre(reference_tyre: TyreParameters) -> TyreParameters:
+    """The reference tyre, under the name the kernel twin tests use."""
+    return reference_tyre

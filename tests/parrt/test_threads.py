@@ -22,7 +22,7 @@ from parrt.model import TyreModel
 from parrt.rig import RigCondition, simulate
 from parrt.simulate import HubHistory, simulate_history
 from parrt.stepper import run_threads, trailing_band
-from tests.parrt.test_kernel_twins import (
+from tests.parrt.twin_cases import (
     FZ,
     SPEED,
     compare_states,

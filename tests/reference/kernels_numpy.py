@@ -2,7 +2,7 @@
 
 The twins are written from the kernels' documented physics and algorithms, with numpy array
 operations (loops only over time steps, sub-steps and Newton iterations), and are compared with
-the kernels in ``tests/parrt/test_kernel_twins.py``. One twin module per kernel module:
+the kernels in ``tests/parrt/test_kernel_twins_*.py``. One twin module per kernel module:
 
 * friction laws and their table (:mod:`parrt.kernels.friction`):
   :mod:`tests.reference.friction_numpy`;
@@ -11,7 +11,10 @@ the kernels in ``tests/parrt/test_kernel_twins.py``. One twin module per kernel 
 * the neighbours' predictor (:mod:`parrt.kernels.neighbours`):
   :mod:`tests.reference.neighbours_numpy`;
 * a brush at the patch (:mod:`parrt.kernels.patch`): :mod:`tests.reference.patch_numpy`;
-* the brush layer (:mod:`parrt.kernels.brush`): :mod:`tests.reference.brush_numpy`;
+* the brush layer (:mod:`parrt.kernels.brush`, its per-brush arithmetic
+  :mod:`parrt.kernels.brush_update` and its threaded sum :mod:`parrt.kernels.brush_rows`):
+  :mod:`tests.reference.brush_numpy` (the threaded layer is also compared with the one-thread
+  layer bit by bit, ``tests/parrt/test_threads.py``);
 * the Newmark step (:mod:`parrt.kernels.structure`): :mod:`tests.reference.structure_numpy`;
 * the time loop (:mod:`parrt.kernels.loop`): :mod:`tests.reference.loop_numpy`.
 

@@ -3,7 +3,7 @@ one module per piece of physics.
 
 Two ways to get the tyre forces share everything else: the table tyre (:func:`vehicle_forces`,
 the whole run in :func:`simulate`), and forces given from outside each step
-(:func:`external_forces`, one step at a time with :func:`vehicle_step`, for tyre models that run
+(:func:`external_forces`, one step at a time with :func:`run_steps`, for tyre models that run
 beside the vehicle loop).
 
 Arrays and scalars in, arrays out; no Python objects. Pure-numpy twins live in
