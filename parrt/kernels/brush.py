@@ -194,7 +194,7 @@ def layer_work(n_w, n_y):
             np.zeros((1, 1), dtype=np.int8))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, old, totals,
                work, part, band):
     """:func:`brush_layer_step` with its arguments grouped and its work arrays

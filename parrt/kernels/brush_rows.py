@@ -19,7 +19,7 @@ from parrt.kernels.brush_update import EDGE_SUBSTEPS, add_terms, write_totals
 from parrt.kernels.layout import N_TOTALS, SLIDE_FIELDS, SOLVE_WORK_FIELDS, TOTAL_EXIT_ENERGY
 
 
-@njit(cache=True, error_model="numpy")
+@njit(inline="always", error_model="numpy")
 def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, motion, dt, laws,
                old, pool, part, band):
     """:func:`~parrt.kernels.brush.layer_step` for the rows of block ``group`` of ``n_groups``
