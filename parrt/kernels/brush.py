@@ -11,7 +11,7 @@ Twin: ``tests/reference/brush_numpy.py``.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import literally, njit
 
 from parrt.kernels.brush_update import (
     EDGE_SUBSTEPS,
@@ -290,6 +290,8 @@ def advance_rows(group, n_groups, state, window, footprint, edge_band, brushes, 
     totals : float64[N_TOTALS]
         Out, unless ``recording``: the step's totals, as of :func:`brush_layer_step`.
     """
+    # one specialisation each for summing and recording, their branches resolved at compile time
+    literally(recording)
     kinematics, flags, pass_energy, wear_mass = state
     theta_index, x_position, y_position = window
     (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
