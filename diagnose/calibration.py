@@ -32,18 +32,6 @@ CALIBRATED: tuple[Parameter, ...] = (
               "gravity to the front axle (load distribution)", _SRC),
 )
 
-#: How well a nominal vehicle file knows each calibrated value: the relative standard deviation
-#: of the real car's value about the file's [-]. The calibration is the most probable car
-#: given the recording and this prior (a Gaussian on each factor about 1): where the recording
-#: cannot tell two factors apart (drag against rolling resistance on a route without a
-#: coast-down), the car nearest its file is taken instead of any point of the valley. Load
-#: (passengers, fuel) moves a saloon's mass by about a tenth; road drag departs from the
-#: wind-tunnel figure by as much; rolling resistance spreads over a fifth between tyres of one
-#: label class (EU 2020/740 classes); grip moves a tenth with temperature, pressure and wear;
-#: the centre of gravity moves a few per cent with the load.
-UNCERTAINTY: dict[str, float] = {"mass": 0.10, "drag_area": 0.10, "rolling_resistance": 0.20,
-                                 "tyre_lateral": 0.10, "cg_to_front_axle": 0.05}
-
 #: Channels whose constant offset is a sensor's, not the car's (profiled out): the
 #: accelerometers (offset, mounting tilt) and the gyro. A misaligned wheel's steady yaw is then
 #: told from a gyro offset by how it grows with speed.
@@ -120,22 +108,8 @@ def fit_factors(residual: Callable[[np.ndarray], np.ndarray], names: Sequence[st
     return result.x, errors, float(result.fun @ result.fun), count[0]
 
 
-def prior_terms(factors: np.ndarray, names: Sequence[str], samples: int) -> np.ndarray:
-    """The prior's entries of a least-squares vector whose data entries are normalised
-    residuals over ``sqrt(samples)``: each factor's departure from 1 in units of its
-    :data:`UNCERTAINTY`, weighted alike (a maximum a posteriori fit)."""
-    sigma = np.array([UNCERTAINTY[n] for n in names])
-    return (np.asarray(factors, dtype=float) - 1.0) / sigma / np.sqrt(max(samples, 1))
-
-
-def strain(factors: Mapping[str, float]) -> dict[str, float]:
-    """Each calibrated factor's departure from its file in units of its :data:`UNCERTAINTY`
-    (beyond about 3 the file, or the model, is wrong there)."""
-    return {n: (float(f) - 1.0) / UNCERTAINTY[n] for n, f in factors.items()}
-
-
 def calibrate(residual_of: Callable[[Car], np.ndarray], car: Car, *,
-              max_evaluations: int = 20, samples: int | None = None) -> Calibration:
+              max_evaluations: int = 20) -> Calibration:
     """Fit the factors of :data:`CALIBRATED` to make ``residual_of(car)`` small.
 
     Parameters
@@ -144,19 +118,13 @@ def calibrate(residual_of: Callable[[Car], np.ndarray], car: Car, *,
         The normalised residual vector of a car (a replay on the training samples).
     car
         The nominal car.
-    samples
-        The fitting samples ``residual_of`` divides its entries by the square root of; the
-        prior (:data:`UNCERTAINTY`) is added with their weight (None: no prior).
     """
     names = [p.name for p in CALIBRATED]
     lower = np.array([p.lower for p in CALIBRATED])
     upper = np.array([p.upper for p in CALIBRATED])
 
     def residual(x: np.ndarray) -> np.ndarray:
-        data = residual_of(apply(car, dict(zip(names, x, strict=True))))
-        if samples is None:
-            return data
-        return np.concatenate((data, prior_terms(x, names, samples)))
+        return residual_of(apply(car, dict(zip(names, x, strict=True))))
 
     # a robust loss: an effect the model lacks, strong in one place, must not pull the
     # calibration of the whole car (it is to be found afterwards, not absorbed)

@@ -265,8 +265,7 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     comp = compare.prepare(rec, replay, channels, car.vehicle)
     ev = Evaluator(replay, comp, car)
     if calibrate_first:
-        cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car,
-                        samples=int(comp.train.sum()))
+        cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car)
     else:
         cal = Calibration({p.name: 1.0 for p in CALIBRATED},
                           {p.name: 0.0 for p in CALIBRATED}, float("nan"), 0)

@@ -13,14 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from diagnose.calibration import (
-    CALIBRATED,
-    ROBUST_SCALE,
-    Calibration,
-    apply,
-    fit_factors,
-    prior_terms,
-)
+from diagnose.calibration import CALIBRATED, ROBUST_SCALE, Calibration, apply, fit_factors
 from diagnose.compare import Comparison, Residual, residual, simulated_matrix
 from diagnose.replay import Car, ReplayPath, drive, replay_channels
 from vehicle.effects import EFFECTS, AppliedEffect, Effect
@@ -306,15 +299,9 @@ def refit_jointly(ev: Evaluator, nominal: Car, calibration: Calibration, fit: Fi
                    for i, a in enumerate(fit.applied)]
         return apply(nominal, dict(zip(names, map(float, x[:n_cal]), strict=True))), applied
 
-    samples = int(ev.comparison.train.sum())
-
     def objective(z: np.ndarray) -> np.ndarray:
-        x = lower + z * scale
-        car, applied = build(x)
-        # the calibration's prior holds here too: the effect is fitted with the car nearest
-        # its file that, with the effect, replays the recording
-        return np.concatenate((ev.train_vector(ev.residual(applied, car=car)),
-                               prior_terms(x[:n_cal], names, samples)))
+        car, applied = build(lower + z * scale)
+        return ev.train_vector(ev.residual(applied, car=car))
 
     before = ev.evaluations
     z, err_z, cost, _ = fit_factors(objective, [f"p{i}" for i in range(start.size)],
