@@ -119,7 +119,8 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
                      track_fx: bool = True, track_fy: bool = True,
                      state: TyreState | None = None,
                      progress: Callable[[float], None] | None = None,
-                     threads: int = 1) -> tuple[xr.Dataset, TyreState]:
+                     threads: int = 1, contact: str = "transient",
+                     interval: float | None = None) -> tuple[xr.Dataset, TyreState]:
     """Drive the tyre through a hub history.
 
     Parameters
@@ -145,6 +146,14 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
     threads
         Threads of the brush layer (:func:`parrt.stepper.advance`); the same result to the
         bit, default 1.
+    contact
+        ``transient`` (the default): the transient brush update every step of every chunk;
+        ``quasi_steady``: the steady field carried over spans of chunks where the inputs hold
+        nearly still (:mod:`parrt.quasi_steady`; the dataset's ``transient_share`` attribute
+        says on how many chunks the transient update ran).
+    interval
+        With ``quasi_steady``, the longest span skipped between two transient chunks [s];
+        default :data:`parrt.quasi_steady.DEFAULT_INTERVAL`.
 
     Returns
     -------
@@ -152,6 +161,19 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
         Chunk means over ``time`` of the forces (ISO wheel axes), load, frictional power and wear
         rate, the differences to the history's forces, and the final state with its wear map.
     """
+    if contact != "transient":
+        from parrt import quasi_steady
+
+        if contact not in quasi_steady.CONTACT_MODES:
+            raise InputError(f"contact {contact!r}", key="contact",
+                             expected=" or ".join(quasi_steady.CONTACT_MODES))
+        run, state, figures = quasi_steady.simulate_history_quasi_steady(
+            model, history, chunk=chunk, track_fx=track_fx, track_fy=track_fy, state=state,
+            progress=progress, threads=threads,
+            interval=quasi_steady.DEFAULT_INTERVAL if interval is None else interval)
+        run.attrs["contact"] = contact
+        run.attrs["transient_share"] = figures["transient_share"]
+        return run, state
     state = model.new_state() if state is None else state
     start, end = float(history.time[0]), float(history.time[-1])
     n_chunks = max(int(math.ceil((end - start) / chunk)), 1)
@@ -166,34 +188,12 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
     for k in range(n_chunks):
         t0, t1 = edges[k], edges[k + 1]
         inputs = _interpolate(history, 0.5 * (t0 + t1))
-        fz = inputs["fz"]
-        if fz <= 0.0:
+        if inputs["fz"] <= 0.0:
             # off the ground: the brushes leave the road, the carcass relaxes
             continue
+        means[k], extra[k] = advance_chunk(model, state, history.label, t0, t1, inputs,
+                                           correction, angle_correction, threads)
         speed_x = inputs["speed"]
-        alpha = inputs["slip_angle"] + angle_correction
-        kappa = float(np.clip(inputs["slip_ratio"] + correction, -SLIP_LIMIT, SLIP_LIMIT))
-        condition = RigCondition(speed_x / max(math.cos(alpha), 1e-6), alpha, kappa,
-                                 inputs["camber"], fz)
-        radius = model.rolling_radius(fz)
-        spin = condition.spin(radius)
-        steps = step_count(t1 - t0, step_size(model, fz, spin), slack=0.0)
-        dt = (t1 - t0) / steps
-        start_under_load(model, state, fz)
-        hub_vx, hub_vy = condition.hub_velocity
-        try:
-            totals, structure = advance(
-                model, state, steps, dt, hub_vx, hub_vy, spin,
-                condition.camber + float(state.displacement[RING_CAMBER]), fz,
-                footprint_fz=footprint_load(fz), threads=threads)
-        except FloatingPointError as blow_up:
-            raise FloatingPointError(
-                f"tyre {history.label} blew up at t = {t0:.4f} s: {blow_up}") from blow_up
-        means[k] = totals.mean(axis=0)
-        means[k, TOTAL_WEAR_MASS] = totals[:, TOTAL_WEAR_MASS].sum() / (t1 - t0)
-        fx, fy = to_wheel_frame(totals[:, TOTAL_FX], totals[:, TOTAL_FY],
-                                structure[:, PLATE_YAW])
-        extra[k] = (fx.mean(), fy.mean())
         if track_fx and history.fx is not None and speed_x > 0.5:
             error = inputs["fx"] - extra[k, 0]
             correction += error / stiffness * (t1 - t0) / TRACKING_TIME
@@ -207,6 +207,59 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
             progress((k + 1) / n_chunks)
     centres = 0.5 * (edges[1:] + edges[:-1])
     return history_dataset(model, history, centres, means, extra), state
+
+
+def advance_chunk(model: TyreModel, state: TyreState, label: str, t0: float, t1: float,
+                  inputs: dict[str, float], correction: float, angle_correction: float,
+                  threads: int = 1) -> tuple[np.ndarray, np.ndarray]:
+    """The transient update over one chunk of a hub history, its inputs held.
+
+    Parameters
+    ----------
+    model, state
+        The tyre and its state (advanced in place).
+    label
+        The wheel, for the error message of a blow-up.
+    t0, t1
+        The chunk's start and end [s].
+    inputs
+        The history's inputs at the chunk's middle (``speed`` [m/s], ``slip_angle`` [rad],
+        ``slip_ratio`` [-], ``camber`` [rad], ``fz`` [N] > 0).
+    correction, angle_correction
+        The force tracking's slip-ratio [-] and slip-angle [rad] corrections.
+    threads
+        Threads of the brush layer.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        The chunk's mean totals (``parrt.kernels.TOTAL_*``, the wear as a rate [kg/s]) and
+        its mean wheel-frame Fx, Fy [N].
+    """
+    fz = inputs["fz"]
+    speed_x = inputs["speed"]
+    alpha = inputs["slip_angle"] + angle_correction
+    kappa = float(np.clip(inputs["slip_ratio"] + correction, -SLIP_LIMIT, SLIP_LIMIT))
+    condition = RigCondition(speed_x / max(math.cos(alpha), 1e-6), alpha, kappa,
+                             inputs["camber"], fz)
+    radius = model.rolling_radius(fz)
+    spin = condition.spin(radius)
+    steps = step_count(t1 - t0, step_size(model, fz, spin), slack=0.0)
+    dt = (t1 - t0) / steps
+    start_under_load(model, state, fz)
+    hub_vx, hub_vy = condition.hub_velocity
+    try:
+        totals, structure = advance(
+            model, state, steps, dt, hub_vx, hub_vy, spin,
+            condition.camber + float(state.displacement[RING_CAMBER]), fz,
+            footprint_fz=footprint_load(fz), threads=threads)
+    except FloatingPointError as blow_up:
+        raise FloatingPointError(
+            f"tyre {label} blew up at t = {t0:.4f} s: {blow_up}") from blow_up
+    means = totals.mean(axis=0)
+    means[TOTAL_WEAR_MASS] = totals[:, TOTAL_WEAR_MASS].sum() / (t1 - t0)
+    fx, fy = to_wheel_frame(totals[:, TOTAL_FX], totals[:, TOTAL_FY], structure[:, PLATE_YAW])
+    return means, np.array((fx.mean(), fy.mean()))
 
 
 def slip_stiffness_estimate(model: TyreModel, fz: float) -> float:

@@ -264,8 +264,8 @@ def run_mileage(scenario: dict[str, Any], lap: LapRun, rho: float, cell_area: np
             lap_histories = [HubHistory.from_vehicle_run(vehicle_run, wheel)
                              for wheel in wheels]
         jobs = [(str(scenario["tyre_file"]), history, scenario["chunk"], grid["pitch"],
-                 grid["rows"], worn[wheel]) for wheel, history in zip(wheels, lap_histories,
-                                                                     strict=True)]
+                 grid["rows"], worn[wheel], scenario.get("contact", "transient"))
+                for wheel, history in zip(wheels, lap_histories, strict=True)]
         outcomes = pool.run(jobs)
         replays.append(travelled)
         fy_difference.append([o[0].attrs["rms_fy_difference_N"] for o in outcomes])

@@ -10,6 +10,8 @@ Scenario keys (paths relative to the scenario file)::
     wheels      wheels whose brush tyres are mapped, some of LF, RF, LR, RR
     chunk       [s] the brush tyres' outputs are means over chunks of this length
     coupling    entry of COUPLING (optional): two_stage (default, seed 002) or coupled
+    contact     the brush tyres' contact update in the two-stage chain (optional): transient
+                (every step) or quasi_steady (parrt.quasi_steady); default DEFAULT_CONTACT
     grid        brush grid override (optional): pitch [m] and/or rows
     mileage     long mileage (optional): see scenarios.mileage_run
     sweep       sensitivity sweep for `parrt sweep` (optional; `parrt run` runs the nominal
@@ -45,8 +47,10 @@ from wearmaps.datasets import WHEELS
 if TYPE_CHECKING:  # imported where used: `parrt check` reads this module without xarray
     import xarray as xr
 
-SCENARIO_KEYS = ("name", "drive", "tyre", "wheels", "chunk", "coupling", "grid", "mileage",
-                 "sweep")
+SCENARIO_KEYS = ("name", "drive", "tyre", "wheels", "chunk", "coupling", "contact", "grid",
+                 "mileage", "sweep")
+CONTACT_MODES = ("transient", "quasi_steady")  # parrt.quasi_steady.CONTACT_MODES
+DEFAULT_CONTACT = "transient"
 GRID_KEYS = {"pitch": "circumferential_pitch", "rows": "lateral_rows"}
 
 
@@ -78,6 +82,11 @@ def load_run_scenario(file: str | Path) -> dict[str, Any]:
             raise InputError(f"no file {tyre}", file=file, key="tyre",
                              line=key_line(data, "tyre"), expected="a tyre parameter file")
     coupling = str(data.get("coupling", "two_stage"))
+    contact = str(data.get("contact", DEFAULT_CONTACT))
+    if contact not in CONTACT_MODES:
+        raise InputError(f"contact {contact!r}", file=file, key="contact",
+                         line=key_line(data, "contact"), expected=" or ".join(CONTACT_MODES),
+                         suggestions=closest(contact, CONTACT_MODES))
     COUPLING.get(coupling, file=str(file), key="coupling", line=key_line(data, "coupling"))
     mileage = load_mileage(data["mileage"], file=file, line=key_line(data, "mileage")) \
         if "mileage" in data else None
@@ -90,6 +99,7 @@ def load_run_scenario(file: str | Path) -> dict[str, Any]:
     text = file.read_text(encoding="utf-8")
     return {"file": file, "name": read_text(data, "name", file.stem, file=file), "drive": drive,
             "tyre": tyre, "wheels": wheels, "chunk": chunk, "coupling": coupling,
+            "contact": contact,
             "grid": _load_grid(data, file), "mileage": mileage, "text": text,
             "hash": hashlib.sha256(text.encode()).hexdigest()[:16]}
 

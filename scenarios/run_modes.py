@@ -61,14 +61,15 @@ COUPLING: Registry[_Mode] = Registry("coupling mode")
 
 
 def _wheel_job(tyre_file: str, history, chunk: float, pitch: float | None, rows: int | None,
-               worn_depth: np.ndarray | None):
+               worn_depth: np.ndarray | None, contact: str = "transient"):
     """One wheel's brush-tyre run on a hub history (in a worker process): its chunk Dataset
-    and its lost mass per brush [kg]; ``worn_depth`` [m] per row, None for a new tyre."""
+    and its lost mass per brush [kg]; ``worn_depth`` [m] per row, None for a new tyre;
+    ``contact`` as of :func:`parrt.simulate.simulate_history`."""
     from parrt.model import TyreModel
     from parrt.simulate import simulate_history
 
     model = TyreModel(load_tyre(tyre_file), pitch=pitch, rows=rows, worn_depth=worn_depth)
-    run, state = simulate_history(model, history, chunk=chunk)
+    run, state = simulate_history(model, history, chunk=chunk, contact=contact)
     return run, state.wear_mass
 
 
@@ -127,7 +128,8 @@ def _two_stage(scenario: dict[str, Any], pieces: dict[str, Any], tyre, pool: Whe
         progress("tyres", 0, len(scenario["wheels"]))
     grid = scenario["grid"]
     jobs = [(str(scenario["tyre_file"]), HubHistory.from_vehicle_run(vehicle_run, wheel),
-             scenario["chunk"], grid["pitch"], grid["rows"], None)
+             scenario["chunk"], grid["pitch"], grid["rows"], None,
+             scenario.get("contact", "transient"))
             for wheel in scenario["wheels"]]
     outcomes = pool.run(jobs, progress)
     return LapRun(vehicle_run, [o[0] for o in outcomes], np.stack([o[1] for o in outcomes]),
