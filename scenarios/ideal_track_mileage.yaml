@@ -20,6 +20,7 @@ name: ideal track, 160 km, footprint feedback
 drive: vehicles/ideal_track_drive.yaml   # car, track, tyre and driver (the `parrt drive` scenario)
 wheels: [LF, RF]
 chunk: 0.002   # s: hub inputs are held over chunks of this length (the vehicle records at 200 Hz)
+contact: transient   # every brush step: the figures of docs/wear.md were measured so (quasi_steady: docs/tyre.md)
 grid:
   pitch: 0.01  # m, twice the reference pitch
   rows: 12     # across the tread (reference 20)

@@ -10,3 +10,4 @@ name: wear-map manoeuvres, reference tyre
 drive: vehicles/wear_manoeuvres_drive.yaml
 wheels: [LF, RF, LR, RR]
 chunk: 0.002   # s
+contact: transient   # every brush step: the figures of docs/wear.md were measured so (quasi_steady: docs/tyre.md)
