@@ -15,7 +15,7 @@ import pytest
 
 from parrt.model import TyreModel
 from parrt.parameters import load_tyre
-from parrt.quasi_steady import DEFAULT_INTERVAL, pass_shares
+from parrt.quasi_steady import pass_shares
 from parrt.rig import RigCondition, steady_state
 from parrt.simulate import HubHistory, simulate_history
 
