@@ -10,3 +10,4 @@ name: calm route, reference tyre
 drive: vehicles/calm_route_drive.yaml   # car, track, tyre and driver (the `parrt drive` scenario)
 wheels: [LF, RF, LR, RR]
 chunk: 0.002   # s: hub inputs are held over chunks of this length (the vehicle records at 200 Hz)
+contact: transient   # every brush step: the figures of docs/wear.md were measured so (quasi_steady: docs/tyre.md)
