@@ -171,16 +171,16 @@ def simulate_history_quasi_steady(model: TyreModel, history, *, chunk: float = 2
                                   state: TyreState | None = None,
                                   progress: Callable[[float], None] | None = None,
                                   threads: int = 1, interval: float = DEFAULT_INTERVAL,
-                                  ) -> tuple[xr.Dataset, TyreState, dict[str, float]]:
+                                  ) -> tuple[xr.Dataset, TyreState]:
     """:func:`parrt.simulate.simulate_history` with the quasi-steady contact (module
     docstring); the same arguments, and ``interval`` [s], the longest span skipped.
 
     Returns
     -------
-    (xarray.Dataset, TyreState, dict)
-        As :func:`parrt.simulate.simulate_history` (with ``transient_update`` over ``time``,
-        1 where the transient update ran), and ``{"transient_share": ...}``, the share of the
-        chunks it ran on [-].
+    (xarray.Dataset, TyreState)
+        As :func:`parrt.simulate.simulate_history`, with ``transient_update`` over ``time``
+        (1 where the transient update ran) and the attributes ``contact`` and
+        ``transient_share``, the share of the chunks it ran on [-].
     """
     from parrt.simulate import (
         ANGLE_CORRECTION_LIMIT,
@@ -290,7 +290,9 @@ def simulate_history_quasi_steady(model: TyreModel, history, *, chunk: float = 2
     data["transient_update"] = ("time", ran, {
         "long_name": "whether the transient brush update ran in the chunk (else the steady "
                      "field was carried: parrt.quasi_steady)"})
-    return data, state, {"transient_share": float(ran.mean())}
+    data.attrs["contact"] = "quasi_steady"
+    data.attrs["transient_share"] = float(ran.mean())
+    return data, state
 
 
 def _fill_span(pending: tuple[int, int, np.ndarray, int], after: int | None,

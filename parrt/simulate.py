@@ -119,9 +119,10 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
                      track_fx: bool = True, track_fy: bool = True,
                      state: TyreState | None = None,
                      progress: Callable[[float], None] | None = None,
-                     threads: int = 1, contact: str = "transient",
-                     interval: float | None = None) -> tuple[xr.Dataset, TyreState]:
-    """Drive the tyre through a hub history.
+                     threads: int = 1) -> tuple[xr.Dataset, TyreState]:
+    """Drive the tyre through a hub history, the transient brush update every step
+    (:func:`parrt.quasi_steady.simulate_history_quasi_steady` carries the steady field where
+    the inputs hold still).
 
     Parameters
     ----------
@@ -146,34 +147,12 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
     threads
         Threads of the brush layer (:func:`parrt.stepper.advance`); the same result to the
         bit, default 1.
-    contact
-        ``transient`` (the default): the transient brush update every step of every chunk;
-        ``quasi_steady``: the steady field carried over spans of chunks where the inputs hold
-        nearly still (:mod:`parrt.quasi_steady`; the dataset's ``transient_share`` attribute
-        says on how many chunks the transient update ran).
-    interval
-        With ``quasi_steady``, the longest span skipped between two transient chunks [s];
-        default :data:`parrt.quasi_steady.DEFAULT_INTERVAL`.
-
     Returns
     -------
     (xarray.Dataset, TyreState)
         Chunk means over ``time`` of the forces (ISO wheel axes), load, frictional power and wear
         rate, the differences to the history's forces, and the final state with its wear map.
     """
-    if contact != "transient":
-        from parrt import quasi_steady
-
-        if contact not in quasi_steady.CONTACT_MODES:
-            raise InputError(f"contact {contact!r}", key="contact",
-                             expected=" or ".join(quasi_steady.CONTACT_MODES))
-        run, state, figures = quasi_steady.simulate_history_quasi_steady(
-            model, history, chunk=chunk, track_fx=track_fx, track_fy=track_fy, state=state,
-            progress=progress, threads=threads,
-            interval=quasi_steady.DEFAULT_INTERVAL if interval is None else interval)
-        run.attrs["contact"] = contact
-        run.attrs["transient_share"] = figures["transient_share"]
-        return run, state
     state = model.new_state() if state is None else state
     start, end = float(history.time[0]), float(history.time[-1])
     n_chunks = max(int(math.ceil((end - start) / chunk)), 1)

@@ -64,12 +64,18 @@ def _wheel_job(tyre_file: str, history, chunk: float, pitch: float | None, rows:
                worn_depth: np.ndarray | None, contact: str = "transient"):
     """One wheel's brush-tyre run on a hub history (in a worker process): its chunk Dataset
     and its lost mass per brush [kg]; ``worn_depth`` [m] per row, None for a new tyre;
-    ``contact`` as of :func:`parrt.simulate.simulate_history`."""
+    ``contact`` ``transient`` (:func:`parrt.simulate.simulate_history`) or ``quasi_steady``
+    (:func:`parrt.quasi_steady.simulate_history_quasi_steady`)."""
     from parrt.model import TyreModel
     from parrt.simulate import simulate_history
 
     model = TyreModel(load_tyre(tyre_file), pitch=pitch, rows=rows, worn_depth=worn_depth)
-    run, state = simulate_history(model, history, chunk=chunk, contact=contact)
+    if contact == "quasi_steady":
+        from parrt.quasi_steady import simulate_history_quasi_steady
+
+        run, state = simulate_history_quasi_steady(model, history, chunk=chunk)
+    else:
+        run, state = simulate_history(model, history, chunk=chunk)
     return run, state.wear_mass
 
 

@@ -15,7 +15,7 @@ import pytest
 
 from parrt.model import TyreModel
 from parrt.parameters import load_tyre
-from parrt.quasi_steady import pass_shares
+from parrt.quasi_steady import pass_shares, simulate_history_quasi_steady
 from parrt.rig import RigCondition, steady_state
 from parrt.simulate import HubHistory, simulate_history
 
@@ -51,7 +51,9 @@ def both(model, start, hub: HubHistory):
     for contact in ("transient", "quasi_steady"):
         state = start.state.copy()
         before = state.wear_mass.copy()
-        data, state = simulate_history(model, hub, chunk=CHUNK, state=state, contact=contact)
+        simulate = simulate_history_quasi_steady if contact == "quasi_steady" \
+            else simulate_history
+        data, state = simulate(model, hub, chunk=CHUNK, state=state)
         out[contact] = (data, state, state.wear_mass - before)
     return out["transient"], out["quasi_steady"]
 
