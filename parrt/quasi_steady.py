@@ -65,7 +65,16 @@ CONTACT_MODES = ("transient", "quasi_steady")
 
 
 def chunk_inputs(history, centres: np.ndarray) -> dict[str, np.ndarray]:
-    """The history's inputs at the chunk centres ``centres`` [s] (linear interpolation)."""
+    """The history's inputs at the chunk centres (linear interpolation).
+
+    Parameters
+    ----------
+    history
+        The wheel's hub history (:class:`parrt.simulate.HubHistory`-like: ``time`` [s] and
+        ``speed`` [m/s], ``slip_angle`` [rad], ``slip_ratio`` [-], ``camber`` [rad], ``fz`` [N]).
+    centres
+        Chunk centre times [s].
+    """
     return {name: np.interp(centres, history.time, getattr(history, name))
             for name in ("speed", "slip_angle", "slip_ratio", "camber", "fz")}
 
@@ -115,6 +124,21 @@ def settled_skip(extra: np.ndarray, last: int, run_start: int | None, before: in
     transient chunks from ``run_start`` on, the last ``band`` of them must lie within
     ``tolerance`` of each other, and the rate is their spread over their time (the carcass
     rings: a trend between two of them would be its phase). -1: not settled.
+
+    Parameters
+    ----------
+    extra
+        ``(n_chunks, 2)`` wheel-frame forces Fx, Fy of each chunk [N].
+    last
+        The last transient chunk run.
+    run_start
+        First chunk of the transient run ending at ``last`` (None: none).
+    before
+        The window before the span just skipped (None: none was skipped).
+    band
+        Transient chunks that must agree after a run [chunks].
+    tolerance
+        Largest drift of the forces over the span [N].
     """
     if before is not None:
         first = before
@@ -133,7 +157,15 @@ def settled_skip(extra: np.ndarray, last: int, run_start: int | None, before: in
 
 def carry_brushes(state: TyreState, pitches: int) -> None:
     """Turn the belt on by ``pitches`` whole brush pitches with the steady field carried along:
-    brush ``i`` takes the contact state of brush ``i - pitches`` (its wear stays its own)."""
+    brush ``i`` takes the contact state of brush ``i - pitches`` (its wear stays its own).
+
+    Parameters
+    ----------
+    state
+        The tyre state, changed in place.
+    pitches
+        Whole brush pitches turned [-].
+    """
     if pitches == 0:
         return
     n_theta = state.kinematics.shape[0]
@@ -147,7 +179,21 @@ def settle_structure(model: TyreModel, state: TyreState, totals: np.ndarray, fz:
                      spin: float) -> None:
     """Put the ring and plate at rest at their static deflection under the contact forces
     ``totals`` (a window's mean, ``parrt.kernels.TOTAL_*``): the structure a steady state
-    holds (:func:`parrt.rig.steady_state`), load ``fz`` [N], spin [rad/s]."""
+    holds (:func:`parrt.rig.steady_state`).
+
+    Parameters
+    ----------
+    model
+        The tyre model.
+    state
+        The tyre state, its structure set in place.
+    totals
+        Contact totals (``parrt.kernels.TOTAL_*`` layout) the structure carries.
+    fz
+        Wheel load [N].
+    spin
+        Wheel spin [rad/s].
+    """
     from parrt.rig import _structure_force
 
     structure = model.structure(footprint_load(fz), spin_on_grid(spin))
@@ -159,7 +205,17 @@ def settle_structure(model: TyreModel, state: TyreState, totals: np.ndarray, fz:
 def pass_shares(centre: int, pitches: int, n_theta: int) -> np.ndarray:
     """Each brush's share of a row's passes while the belt turns ``pitches`` pitches on from
     the brush ``centre`` at the patch centre [-]: the brushes ``centre + 1 ...`` that roll
-    through it, one share each, as many times as they pass; the shares add up to 1."""
+    through it, one share each, as many times as they pass; the shares add up to 1.
+
+    Parameters
+    ----------
+    centre
+        Index of the brush at the patch centre before the turn.
+    pitches
+        Whole pitches turned [-].
+    n_theta
+        Brushes around the circumference.
+    """
     if pitches <= 0:
         return np.zeros(n_theta)
     passing = (centre + 1 + np.arange(pitches)) % n_theta
@@ -173,7 +229,27 @@ def simulate_history_quasi_steady(model: TyreModel, history, *, chunk: float = 2
                                   threads: int = 1, interval: float = DEFAULT_INTERVAL,
                                   ) -> tuple[xr.Dataset, TyreState]:
     """:func:`parrt.simulate.simulate_history` with the quasi-steady contact (module
-    docstring); the same arguments, and ``interval`` [s], the longest span skipped.
+    docstring).
+
+    Parameters
+    ----------
+    model
+        The tyre model.
+    history
+        The wheel's hub history (as :func:`parrt.simulate.simulate_history` takes).
+    chunk
+        Chunk length [s].
+    track_fx, track_fy
+        Correct the slip ratio and the slip angle so that the brush tyre's Fx and Fy follow
+        the history's (where it has them).
+    state
+        Starting tyre state (None: a new tyre at rest).
+    progress
+        ``progress(share)`` as chunks are done.
+    threads
+        Threads of the brush layer.
+    interval
+        The longest span of chunks skipped between two transient runs [s].
 
     Returns
     -------
