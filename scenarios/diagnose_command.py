@@ -128,6 +128,9 @@ def _diagnose_wear(rec, recording: Path, scenario: Path, output: Path, names, wo
     typer.echo(json.dumps({"outcome": result.outcome, "mechanism": result.mechanism,
                            "heldout_error_before": round(result.heldout_error_before, 3),
                            "heldout_error_after": round(result.heldout_error_after, 3),
-                           "abrasion_factor": round(
-                               result.calibration["abrasion_factor"]["value"], 4),
+                           # with a verdict, the factor fitted with the mechanism (the one
+                           # the verdict quotes); otherwise the calibration's
+                           "abrasion_factor": round(result.calibration.get(
+                               "abrasion_factor_with_mechanism",
+                               result.calibration["abrasion_factor"])["value"], 4),
                            "wall_time_s": extra.get("wall_time_s")}))
