@@ -136,15 +136,15 @@ def main(argv: list[str] | None = None) -> int:
     correct, nulls, false_alarms, localised, reductions, errors = 0, 0, 0, [], [], []
     seen: list[tuple[bool, bool]] = []  # (detectable at this noise, named)
     by_size: dict = {}
-    dump = open(args.dump, "w") if args.dump else None  # noqa: SIM115
+    dumped = []
     for r in results:
         truth = truths[r["path"]]
         true_name = truth.effect.name if truth.effect else "none"
-        if dump:
-            dump.write(json.dumps({**r, "path": Path(r["path"]).stem, "truth": true_name,
+        if args.dump:
+            dumped.append(json.dumps({**r, "path": Path(r["path"]).stem, "truth": true_name,
                                    "truth_values": truth.effect.values if truth.effect else {},
                                    "size": truth.size, "spans": truth.spans,
-                                   "factors": truth.factors}, default=float) + "\n")
+                                   "factors": truth.factors}, default=float))
         said = r["mechanism"] or ("unexplained" if r["outcome"] == "unexplained" else "none")
         print(f"{Path(r['path']).stem}: concealed {true_name} "
               f"({truth.effect.describe() if truth.effect else '-'}, {truth.size}, acts on "
@@ -169,8 +169,8 @@ def main(argv: list[str] | None = None) -> int:
             true_value = _main_value(truth.effect)
             if fitted is not None and true_value != 0.0:
                 errors.append(abs(fitted - true_value) / abs(true_value))
-    if dump:
-        dump.close()
+    if args.dump:
+        Path(args.dump).write_text("\n".join(dumped) + "\n")
     width = max(len(x) for x in labels + ["unexplained"])
     print(f"{args.n} recordings, noise {args.noise:g}, seed {args.seed}: generated in "
           f"{generated:.0f} s, whole run {wall:.0f} s on {args.workers} workers "

@@ -16,20 +16,23 @@ from toolbox.figures import png_base64, pyplot
 from toolbox.files import atomic_output, write_netcdf
 
 
+def json_ready(value):
+    """``value`` with numpy scalars made Python numbers and non-finite floats None (JSON has
+    no NaN), through nested dicts, lists and tuples."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: json_ready(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [json_ready(v) for v in value]
+    if isinstance(value, np.floating | np.integer):
+        return json_ready(value.item())
+    return value
+
+
 def summary(d: Diagnosis) -> dict:
     """The JSON-ready summary (``diagnosis.json``)."""
-    def clean(value):
-        if isinstance(value, float) and not math.isfinite(value):
-            return None
-        if isinstance(value, dict):
-            return {k: clean(v) for k, v in value.items()}
-        if isinstance(value, list | tuple):
-            return [clean(v) for v in value]
-        if isinstance(value, np.floating | np.integer):
-            return clean(value.item())
-        return value
-
-    return clean({
+    return json_ready({
         "verdict": d.verdict,
         "outcome": d.outcome,
         "mechanism": d.mechanism,

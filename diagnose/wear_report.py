@@ -5,30 +5,18 @@ from __future__ import annotations
 
 import html
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from diagnose.report import json_ready
 from diagnose.wear import WearDiagnosis
 from diagnose.wear_prediction import Prediction
 from toolbox.figures import png_base64, pyplot
 from toolbox.files import atomic_output, write_netcdf
 
 MG_PER_KM = 1e9  # kg/m to mg/km
-
-
-def _clean(value):
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_clean(v) for v in value]
-    if isinstance(value, np.floating | np.integer):
-        return _clean(value.item())
-    return value
 
 
 def summary(d: WearDiagnosis, prediction: Prediction, extra: dict) -> dict:
@@ -39,7 +27,7 @@ def summary(d: WearDiagnosis, prediction: Prediction, extra: dict) -> dict:
                "outside_map_share": round(float(prediction.outside[i]), 4),
                **({"surface": data.surfaces[i]} if data.surfaces else {})}
               for i, c in enumerate(data.cycles)]
-    return _clean({
+    return json_ready({
         "verdict": d.verdict,
         "outcome": d.outcome,
         "mechanism": d.mechanism,

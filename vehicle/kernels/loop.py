@@ -189,39 +189,14 @@ def run_steps(k_start, k_end, state, car, driver_params, slip_ratios, slip_angle
     ----------
     k_start, k_end : int
         Step indices; step ``k`` starts at ``t = k dt``.
-    state : float64[N_STATE]
-        The car's state (``S_*`` slots; SI units, angles [rad]).
-    car : float64[N_VP]
-        Packed vehicle parameters (``VP_*`` slots, :func:`vehicle.parameters.pack`).
-    driver_params : float64[N_DP]
-        Packed driver parameters (``DP_*`` slots, :meth:`vehicle.driver.DriverParameters.pack`).
-    slip_ratios, slip_angles, loads, cambers : float64[:]
-        Grids of the force table: slip ratio [-], slip angle [rad], load [N], inclination [rad]
-        (:meth:`vehicle.tyre.TableTyre.kernel_arrays`).
-    table : float64[...]
-        Force table: ``table[k, a, z, c, q, f]`` is force ``f`` (Fx, Fy [N], Mz [N m]) for ``q`` = 0
-        and its derivatives in slip ratio, slip angle and both for ``q`` = 1, 2, 3; per wheel (a
-        leading axis of 4) where the car's kernels take it.
-    relaxation_loads : float64[n_fz]
-        Load grid of the relaxation lengths [N].
-    relaxation_y, relaxation_x : float64[4, n_fz]
-        Each wheel's lateral and longitudinal relaxation lengths over it [m].
-    path_s, path_x, path_y, path_heading : float64[n_path]
-        The sampled path: arc length [m], position [m] and heading [rad] of its points.
-    path_curvature : float64[n_path]
-        Its curvature [1/m].
-    target_v2 : float64[n_path]
-        Square of the target speed at each point [m2/s2].
-    target_accel : float64[n_path]
-        Target acceleration at each point [m/s2].
-    path_section : int64[n_path]
-        Index of the track section of each point (rows of ``road``).
-    road : float64[n_sections, N_ROAD]
-        Grade, bank [rad] and friction factor [-] of each section (``R_*`` columns); the section
-        under the car is written into ``car[VP_GRADE]``, ``car[VP_BANK]``, ``car[VP_MU]`` each step.
-    understeer_ay, understeer_steer : float64[n]
-        The car's steady understeer steer [rad] tabulated over lateral acceleration >= 0 [m/s2] (odd
-        in it).
+    state, car, driver_params, slip_ratios, slip_angles, loads, cambers, table
+        As :func:`simulate`.
+    relaxation_loads, relaxation_y, relaxation_x, path_s, path_x, path_y, path_heading
+        As :func:`simulate`.
+    path_curvature, target_v2, target_accel, path_section, road, understeer_ay
+        As :func:`simulate`.
+    understeer_steer
+        As :func:`simulate`.
     dt : float
         Step [s].
     hold_time : float
