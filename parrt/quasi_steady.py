@@ -61,7 +61,6 @@ MIN_SPEED = 2.0  # m/s: below it, every chunk is transient
 MIN_TRANSITS = 1.0  # a skipped span (window after it included) lasts at least this many transits
 MAX_TRACKING_GAIN = 0.5  # the force tracking closes at most this share of its error per update
 DEFAULT_INTERVAL = 0.032  # s: the longest span of chunks skipped between two transient runs
-CONTACT_MODES = ("transient", "quasi_steady")
 
 
 def chunk_inputs(history, centres: np.ndarray) -> dict[str, np.ndarray]:

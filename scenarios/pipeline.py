@@ -49,7 +49,7 @@ if TYPE_CHECKING:  # imported where used: `parrt check` reads this module withou
 
 SCENARIO_KEYS = ("name", "drive", "tyre", "wheels", "chunk", "coupling", "contact", "grid",
                  "mileage", "sweep")
-CONTACT_MODES = ("transient", "quasi_steady")  # parrt.quasi_steady.CONTACT_MODES
+CONTACT_MODES = ("transient", "quasi_steady")  # scenarios.run_modes._wheel_job runs each
 DEFAULT_CONTACT = "quasi_steady"  # its error against transient: docs/tyre.md
 GRID_KEYS = {"pitch": "circumferential_pitch", "rows": "lateral_rows"}
 
