@@ -35,7 +35,14 @@ from diagnose.hypotheses import (
     screen,
 )
 from diagnose.recording import Recording
-from diagnose.replay import CELL, Car, ReplayPath, comparable, replay_path
+from diagnose.replay import (
+    CELL,
+    Car,
+    ReplayPath,
+    comparable,
+    refine_speed_target,
+    replay_path,
+)
 from vehicle.effects import EFFECTS, AppliedEffect
 
 #: A series mismatches when its held-out mean squared smoothed normalised residual exceeds
@@ -270,6 +277,8 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
         cal = Calibration({p.name: 1.0 for p in CALIBRATED},
                           {p.name: 0.0 for p in CALIBRATED}, float("nan"), 0)
     ev.car = apply(car, cal.factors)
+    # the speed target's v r term from the calibrated car (the compared samples stay)
+    replay = ev.replay = refine_speed_target(rec, replay, ev.car)
     baseline = ev.residual()
     if baseline is None:
         raise RuntimeError("the calibrated car cannot replay the recording")

@@ -16,7 +16,7 @@ import numpy as np
 from diagnose.compare import Comparison, noise_level, prepare
 from diagnose.hypotheses import Evaluator, heldout_energy
 from diagnose.recording import Recording
-from diagnose.replay import Car, replay_path
+from diagnose.replay import Car, refine_speed_target, replay_path
 from diagnose.synthetic import log
 from vehicle.simulation import DriveRun
 
@@ -53,7 +53,7 @@ def replay_floor(rec: Recording, comp: Comparison, result: DriveRun, car: Car, *
     ds = log(result, np.random.default_rng(seed), noise=0.0, rate=1.0 / step,
              channels=logged, sigma=sigma, start=float(result.record[0, 0]))
     twin = Recording(ds, source=f"replay floor of {rec.source}")
-    replay = replay_path(twin)
+    replay = refine_speed_target(twin, replay_path(twin), car)
     twin_comp = prepare(twin, replay, comp.channels, car.vehicle)
     if twin_comp.keys == comp.keys:
         twin_comp = replace(twin_comp, noise=comp.noise)

@@ -51,6 +51,9 @@ PEDALS_DRIVE = True
 ACCEL_SMOOTHING = 1.0
 #: The same when the recorded pedals drive the car and the speed only corrects drift [s].
 PEDAL_SPEED_SMOOTHING = 0.5
+#: Whether the speed the replay holds fuses the recorded speed with the accelerometer (where
+#: both are recorded), which removes the speed sensor's noise below the controller's bandwidth.
+FUSE_SPEED = True
 #: Speed below which the car counts as at rest [m/s].
 MIN_SPEED = 1.5
 #: Slowest speed compared [m/s]: the tyres' low-speed transients and a stop are not what
@@ -209,6 +212,33 @@ def _smooth_speed(speed: np.ndarray, width: float) -> np.ndarray:
     return savgol_filter(speed, window, 2, mode="interp")
 
 
+def _speed_target(rec: Recording, first: int, last: int, speed: np.ndarray,
+                  width: float, lateral_velocity: np.ndarray | None = None) -> np.ndarray:
+    """The speed the replay holds, samples ``first:last``: the recorded speed fused with the
+    accelerometer where one is recorded (:func:`diagnose.speed_fusion.fused_speed`; its v r
+    term from the recorded ``vy``, else ``lateral_velocity``, and the yaw rate), else the
+    recorded speed smoothed over about ``width`` samples."""
+    if not (FUSE_SPEED and rec.has("ax") and rec.has("vx")):
+        return _smooth_speed(speed, width)
+    from diagnose.compare import noise_level
+    from diagnose.speed_fusion import fused_speed
+
+    t = np.asarray(rec.channel("time"), dtype=float)
+    vx = np.asarray(rec.channel("vx"), dtype=float)
+    ax = _finite_interp(t, np.asarray(rec.channel("ax"), dtype=float))
+    lateral = None
+    if rec.has("vy"):
+        lateral_velocity = _finite_interp(t, np.asarray(rec.channel("vy"), dtype=float))
+    if lateral_velocity is not None and rec.has("yaw_rate"):
+        lateral = (np.asarray(lateral_velocity, dtype=float)
+                   * _finite_interp(t, np.asarray(rec.channel("yaw_rate"), dtype=float)))
+        lateral = lateral[first:last]
+    fused, _, _ = fused_speed(t[first:last], vx[first:last], ax[first:last],
+                              speed_noise=noise_level(vx), accel_noise=noise_level(ax),
+                              lateral_term=lateral)
+    return fused
+
+
 def segment(s: np.ndarray, curvature: np.ndarray) -> list[tuple[str, str, float, float]]:
     """Straights and left and right turns along a path, each at least MIN_SECTION long.
 
@@ -250,8 +280,8 @@ def segment(s: np.ndarray, curvature: np.ndarray) -> list[tuple[str, str, float,
     return [(f"S{i + 1}", names[k], a, b) for i, (k, a, b) in enumerate(runs)]
 
 
-def replay_path(rec: Recording, *, deceleration: float = 4.0, inputs: bool = True
-                ) -> ReplayPath:
+def replay_path(rec: Recording, *, deceleration: float = 4.0, inputs: bool = True,
+                lateral_velocity: np.ndarray | None = None) -> ReplayPath:
     """The path and speed target of a recording (see the module docstring).
 
     Parameters
@@ -263,6 +293,10 @@ def replay_path(rec: Recording, *, deceleration: float = 4.0, inputs: bool = Tru
     inputs
         Replay the recorded steer and speed when the steer is recorded (else, or when False,
         the driver model follows the recorded path).
+    lateral_velocity
+        Lateral speed at the recording's samples [m/s], for the speed target's v r term
+        where the recording holds no ``vy`` (:func:`refine_speed_target` takes it from a
+        replay).
 
     Raises
     ------
@@ -343,13 +377,15 @@ def replay_path(rec: Recording, *, deceleration: float = 4.0, inputs: bool = Tru
         # the speed is held by a controller, which must not chase the sensor's noise
         if PEDALS_DRIVE and rec.has("throttle") and rec.has("brake"):
             # with the pedals driving, the speed only corrects slow drift
-            speed = _smooth_speed(speed, PEDAL_SPEED_SMOOTHING / step_t)
+            speed = _speed_target(rec, first, last, speed, PEDAL_SPEED_SMOOTHING / step_t,
+                                  lateral_velocity)
             throttle, brake = (np.clip(gaussian_filter1d(_finite_interp(
                 rec.channel("time"), rec.channel(name))[first:last],
                 max(PEDAL_SMOOTHING / step_t, 0.5)), -0.05, 1.0)
                 for name in ("throttle", "brake"))  # noise about 0 kept: clipping it biases
         else:
-            speed = _smooth_speed(speed, ACCEL_SMOOTHING / step_t)
+            speed = _speed_target(rec, first, last, speed, ACCEL_SMOOTHING / step_t,
+                                  lateral_velocity)
     return ReplayPath(path, sample_s, length, sections, t, compared, first, last, steer,
                       speed, throttle, brake)
 
@@ -424,6 +460,37 @@ def drive(replay: ReplayPath, car: Car, effects: Sequence[AppliedEffect] = ()) -
                        time=reached, section=label)
     return DriveRun(record[:n].copy(), replay.path, car.vehicle, car.driver, car.settings,
                     car.tyre, [], float(reached), wall)
+
+
+def refine_speed_target(rec: Recording, replay: ReplayPath, car: Car) -> ReplayPath:
+    """``replay`` with its speed target's v r term from ``car``'s replay of it, where the
+    recording holds no lateral speed (else ``replay`` itself).
+
+    In a turn the body frame turns under the speed: du/dt = ax + v r, and v r (a few
+    hundredths of m/s2 on a handling route) would otherwise be left to the target's slowly
+    drifting term, which then has to drift fast and lets the speed sensor's noise through.
+    The lateral speed is the model's, so ``car`` should be the calibrated car: the nominal
+    car's lateral speed can be 40 % off where the tyres' grip or the centre of gravity are.
+
+    Parameters
+    ----------
+    rec
+        The recording ``replay`` was made from (:func:`replay_path`).
+    replay
+        Its replay.
+    car
+        The car whose replay gives the lateral speed.
+    """
+    if not (FUSE_SPEED and replay.mode == "inputs" and rec.has("ax") and rec.has("yaw_rate")
+            and not rec.has("vy")):
+        return replay
+    try:
+        record = drive(replay, car).record
+    except RunError:  # the hypotheses' replays will say where; the target stays as it is
+        return replay
+    t = np.asarray(rec.channel("time"), dtype=float)
+    lateral = np.interp(t, record[:, vk.C_T], record[:, vk.C_VY], left=0.0, right=0.0)
+    return replay_path(rec, lateral_velocity=lateral)
 
 
 def replay_channels(replay: ReplayPath, result: DriveRun, wanted: Sequence[str]
