@@ -34,9 +34,8 @@ def nominal_car():
     from diagnose.replay import Car
     from scenarios.drive_command import load_drive_scenario
 
-    pieces = load_drive_scenario(SCENARIO, workers=1, track=False)
-    return Car(pieces["vehicle"], pieces["tyre"], pieces["driver"], pieces["settings"],
-               pieces["name"])
+    drive = load_drive_scenario(SCENARIO, workers=1, track=False)
+    return Car(drive.vehicle, drive.table_tyre, drive.driver, drive.settings, drive.name)
 
 
 def _diagnose(path: str, always_fit: bool = False) -> dict:

@@ -29,6 +29,7 @@ cached (characterised the first time, a few minutes).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 import time
@@ -89,30 +90,30 @@ def main() -> None:
     until = args.duration if args.duration > 0.0 else None
 
     began = time.perf_counter()
-    pieces = load_drive_scenario(SCENARIO)
-    print(f"tyre table: {pieces['tyre'].source} ({time.perf_counter() - began:.1f} s)")
+    drive = load_drive_scenario(SCENARIO)
+    print(f"tyre table: {drive.table_tyre.source} ({time.perf_counter() - began:.1f} s)")
     if args.track is not None:
-        pieces["track"] = load_track(args.track)
+        drive = dataclasses.replace(drive, track=load_track(args.track))
     if args.table is not None:
-        pieces["tyre"] = TableTyre.load(args.table)
+        drive = dataclasses.replace(drive, table_tyre=TableTyre.load(args.table))
         print(f"tyre table: {args.table}")
     tyre = load_tyre(TYRE)
     quiet = {"echo": lambda text: None}
     options = {"pitch": pitch, "rows": rows, **quiet}
 
     began = time.perf_counter()
-    run_two_stage(pieces, tyre, WHEELS[:1], args.chunk, until=0.02, **options)
-    run_coupled(pieces, tyre, WHEELS[:1], args.chunk, until=0.02, **options)
+    run_two_stage(drive, tyre, WHEELS[:1], args.chunk, until=0.02, **options)
+    run_coupled(drive, tyre, WHEELS[:1], args.chunk, until=0.02, **options)
     print(f"compilation and warm-up: {time.perf_counter() - began:.1f} s")
 
-    two_stage, wall_two_stage = timed("two-stage", run_two_stage, pieces, tyre, WHEELS,
+    two_stage, wall_two_stage = timed("two-stage", run_two_stage, drive, tyre, WHEELS,
                                       args.chunk, until=until, **options)
-    coupled, wall_coupled = timed("coupled", run_coupled, pieces, tyre, WHEELS, args.chunk,
+    coupled, wall_coupled = timed("coupled", run_coupled, drive, tyre, WHEELS, args.chunk,
                                   until=until, **options)
     summary = coupled.summary
     simulated = summary["simulated_s"]
     grid = summary["tyre_grid"]
-    print(f"\n{pieces['track'].name}: {simulated:.2f} s simulated from the start "
+    print(f"\n{drive.track.name}: {simulated:.2f} s simulated from the start "
           f"(distance {float(coupled.vehicle_run['distance'].values[-1]):.0f} m, top speed "
           f"{3.6 * float(coupled.vehicle_run['speed'].max()):.0f} km/h), brush grid {grid}, "
           f"vehicle step {1e3 * summary['vehicle_time_step_s']:.1f} ms, chunk "

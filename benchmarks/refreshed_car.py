@@ -53,13 +53,13 @@ def main() -> None:
         sys.exit(f"{args.results}: a single interval, no worn tyre was driven")
     wheels = [str(w) for w in results["wheel"].values]
     worn = {wheel: profiles[-2, k] for k, wheel in enumerate(wheels)}
-    pieces = load_drive_scenario(args.drive, workers=args.workers)
-    if pieces["tyre_file"] is None:
+    drive = load_drive_scenario(args.drive, workers=args.workers)
+    if drive.tyre_file is None:
         sys.exit(f"{args.drive}: the drive scenario gives a table, not the tyre's parameters")
-    tables = worn_wheel_tables(pieces["tyre_file"], worn, results["y"].values, pieces["tyre"],
+    tables = worn_wheel_tables(drive.tyre_file, worn, results["y"].values, drive.table_tyre,
                                workers=args.workers)
-    new, _, _ = run_drive(pieces, quiet=True)
-    again, _, _ = run_drive(pieces, wheel_tables=tables, quiet=True)
+    new, _, _ = run_drive(drive, quiet=True)
+    again, _, _ = run_drive(drive, wheel_tables=tables, quiet=True)
     km = float(results["mileage_distance"].values[-2]) / 1e3
     print(f"tyres of {', '.join(wheels)} worn over {km:g} km; the other wheels new")
     order = [str(w) for w in new["wheel"].values]

@@ -101,8 +101,8 @@ def coupled_arrays(tyre) -> dict[str, np.ndarray]:
         write_run(Path(folder), TINY_TRACK)
         runs = {"tiny": (load_drive_scenario(Path(folder) / "drive.yaml"), None),
                 "ideal": (load_drive_scenario(IDEAL_DRIVE), 1.5)}
-        for label, (pieces, until) in runs.items():
-            run = run_coupled(pieces, tyre, WHEELS, CHUNK, until=until, pitch=0.01, rows=6,
+        for label, (drive, until) in runs.items():
+            run = run_coupled(drive, tyre, WHEELS, CHUNK, until=until, pitch=0.01, rows=6,
                               echo=lambda text: None)
             out.update(dataset_arrays(f"coupled.{label}.vehicle", run.vehicle_run))
             for wheel, data, state in zip(WHEELS, run.tyre_runs, run.states, strict=True):

@@ -54,8 +54,8 @@ def write_example(folder: Path, car=None) -> tuple[Path, Path]:
 
     if car is None:
         root = Path(__file__).resolve().parents[1]
-        pieces = load_drive_scenario(root / "scenarios" / "diagnose_example.yaml", track=False)
-        car = Car(pieces["vehicle"], pieces["tyre"], pieces["driver"], pieces["settings"])
+        drive = load_drive_scenario(root / "scenarios" / "diagnose_example.yaml", track=False)
+        car = Car(drive.vehicle, drive.table_tyre, drive.driver, drive.settings)
     rng = np.random.default_rng(2026)
     track = random_track(rng, "example handling route")
     concealed = AppliedEffect("toe_misalignment", {"toe_offset": 0.004}, option="RR")

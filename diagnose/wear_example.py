@@ -67,8 +67,8 @@ def write_example(folder: Path, seed: int = 16) -> tuple[Path, Path]:
                     np.ones((len(CYCLES), 4)), np.ones((len(CYCLES), 4)), None)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        pieces = load_drive_scenario(scenario, track=False)
-        model = predict(cycles, pieces, wear_map=given_map(folder / "example_wear_map.nc"),
+        drive = load_drive_scenario(scenario, track=False)
+        model = predict(cycles, drive, wear_map=given_map(folder / "example_wear_map.nc"),
                         scenario=scenario)
     truth = np.array([WORN_FACTOR if w == WORN_WHEEL else 1.0 for w in wheels])
     rng = np.random.default_rng(seed)

@@ -35,6 +35,7 @@ from diagnose.recording import Recording
 from toolbox.inputs import InputError
 
 if TYPE_CHECKING:
+    from scenarios.schema import DriveScenario
     from wearmaps.route import WearRateMap
 
 Progress = Callable[[str, int, int], None]
@@ -127,7 +128,7 @@ def _is_track(path: Path) -> bool:
                      expected="a track file (docs/tracks.md) or a route .csv/.nc")
 
 
-def cycle_motion(path: Path, pieces: dict[str, Any], scenario: Path | None = None
+def cycle_motion(path: Path, drive: DriveScenario, scenario: Path | None = None
                  ) -> dict[str, np.ndarray]:
     """(time, v, ax, ay) of a cycle [s, m s-1, m s-2, m s-2]: the car driven over a track
     file, or a route as given.
@@ -137,6 +138,8 @@ def cycle_motion(path: Path, pieces: dict[str, Any], scenario: Path | None = Non
     """
     if not _is_track(path):
         return logged_route(path)
+    import dataclasses
+
     from parrt.testrig import cache_directory
     from scenarios.drive_command import run_drive
     from tracks import load_track
@@ -149,7 +152,7 @@ def cycle_motion(path: Path, pieces: dict[str, Any], scenario: Path | None = Non
                 return {key: stored[key] for key in ("time", "v", "ax", "ay")}
         except (OSError, ValueError, KeyError):
             pass  # unreadable: driven again
-    run, _, _ = run_drive({**pieces, "track": load_track(path)})
+    run, _, _ = run_drive(dataclasses.replace(drive, track=load_track(path)))
     motion = {"time": run["time"].values, "v": run["speed"].values, "ax": run["ax"].values,
               "ay": run["ay"].values}
     if cached is not None:
@@ -212,8 +215,7 @@ def _digest(scenario: Path, extra: list[Path]) -> str:
     """Hash of the scenario and of every file it names (and of ``extra`` files)."""
     from scenarios.drive_command import read_drive_scenario
 
-    read = read_drive_scenario(scenario, track=False)
-    data = read["data"]
+    data = read_drive_scenario(scenario, track=False).data
     files = [scenario] + [Path(os.path.normpath(scenario.parent / str(data[key])))
                           for key in ("vehicle", "tyre", "tyre_table", "track") if key in data]
     digest = hashlib.sha256(f"wear map r{MAP_REVISION} chunk {CHUNK}".encode())
@@ -222,22 +224,27 @@ def _digest(scenario: Path, extra: list[Path]) -> str:
     return digest.hexdigest()[:16]
 
 
-def two_stage_lap(pieces: dict[str, Any], track_file: Path, workers: int,
+def two_stage_lap(drive: DriveScenario, track_file: Path, workers: int,
                   progress: Progress | None) -> Any:
-    """The two-stage wear run (car, then brush tyre per wheel) over a track file."""
+    """The two-stage wear run (car, then the transient brush tyre per wheel, on its own
+    grid) over a track file."""
+    import dataclasses
+
     from scenarios.run_modes import COUPLING, WheelPool
+    from scenarios.schema import BrushRun, GridOverride
     from tracks import load_track
     from wearmaps.datasets import WHEELS
 
-    if pieces.get("tyre_file") is None:
+    if drive.tyre_file is None:
         raise InputError("a wear run needs the tyre's parameter file, not only its table",
                          key="tyre", expected="tyre: TYRE.yaml in the scenario, or "
                          "--wear-map MAP.nc")
-    scenario = {"wheels": list(WHEELS), "grid": {"pitch": None, "rows": None},
-                "chunk": CHUNK, "tyre_file": pieces["tyre_file"]}
+    brush = BrushRun(tyre_file=drive.tyre_file, wheels=tuple(WHEELS), chunk=CHUNK,
+                     grid=GridOverride(), contact="transient")
     with WheelPool(workers, len(WHEELS)) as pool:
-        return COUPLING.get("two_stage").run(scenario, {**pieces, "track": load_track(
-            track_file)}, None, pool, progress)
+        return COUPLING.get("two_stage").run(
+            brush, dataclasses.replace(drive, track=load_track(track_file)), None, pool,
+            progress)
 
 
 def map_from_lap(lap: Any, tyre_file: Path, source: str) -> WearRateMap:
@@ -259,7 +266,7 @@ def map_from_lap(lap: Any, tyre_file: Path, source: str) -> WearRateMap:
                        land_ratio=float(tyre["land_ratio"]), sources=(source,))
 
 
-def scenario_map(scenario: Path, pieces: dict[str, Any], *, workers: int = 1,
+def scenario_map(scenario: Path, drive: DriveScenario, *, workers: int = 1,
                  progress: Progress | None = None) -> tuple[WearRateMap, Path, bool]:
     """The wear-rate map of the scenario's car and tyre over the wear-map manoeuvres, from the
     cache or built (one two-stage wear run) and cached; ``(map, path, from_cache)``."""
@@ -270,7 +277,7 @@ def scenario_map(scenario: Path, pieces: dict[str, Any], *, workers: int = 1,
     from wearmaps.datasets import wear_map_dataset
     from wearmaps.route import map_from_dataset
 
-    if pieces.get("tyre_file") is None:
+    if drive.tyre_file is None:
         raise InputError("building a wear map needs the tyre's parameter file, not only its "
                          "table", file=scenario, key="tyre_table",
                          expected="tyre: TYRE.yaml in the scenario, or --wear-map MAP.nc")
@@ -281,8 +288,8 @@ def scenario_map(scenario: Path, pieces: dict[str, Any], *, workers: int = 1,
                 return map_from_dataset(handle.load()), path, True
         except (OSError, ValueError, KeyError):
             pass  # unreadable: rebuilt
-    lap = two_stage_lap(pieces, MANOEUVRES, workers, progress)
-    wear_map = map_from_lap(lap, pieces["tyre_file"],
+    lap = two_stage_lap(drive, MANOEUVRES, workers, progress)
+    wear_map = map_from_lap(lap, drive.tyre_file,
                             f"{scenario.name} over {MANOEUVRES.name}")
     path.parent.mkdir(parents=True, exist_ok=True)
     write_netcdf(wear_map_dataset(wear_map, {"scenario": str(scenario)}), path)
@@ -311,7 +318,7 @@ class Prediction:
     notes: list
 
 
-def predict(cycles: Cycles, pieces: dict[str, Any], *, method: str = "map", wear_map=None,
+def predict(cycles: Cycles, drive: DriveScenario, *, method: str = "map", wear_map=None,
             workers: int = 1, progress: Progress | None = None,
             source: str = "<recording>", scenario: Path | None = None) -> Prediction:
     """The model's wear rate per cycle and wheel (each distinct track driven once).
@@ -320,8 +327,8 @@ def predict(cycles: Cycles, pieces: dict[str, Any], *, method: str = "map", wear
     ----------
     cycles
         The recording's cycles (:func:`read_cycles`).
-    pieces
-        The drive scenario's pieces (``load_drive_scenario(..., track=False)``).
+    drive
+        The drive scenario (``load_drive_scenario(..., track=False)``).
     method
         ``map`` (``wear_map`` needed) or ``direct``.
     wear_map
@@ -351,7 +358,7 @@ def predict(cycles: Cycles, pieces: dict[str, Any], *, method: str = "map", wear
                 raise InputError(f"a direct wear run needs a track file, not the route {track}",
                                  file=source, key="cycle_track",
                                  expected="track files (.yaml), or --wear-prediction map")
-            lap = two_stage_lap(pieces, track, workers, None)
+            lap = two_stage_lap(drive, track, workers, None)
             run = lap.vehicle_run
             motion = {"time": run["time"].values, "v": run["speed"].values,
                       "ax": run["ax"].values, "ay": run["ay"].values}
@@ -362,7 +369,7 @@ def predict(cycles: Cycles, pieces: dict[str, Any], *, method: str = "map", wear
             rate = np.array([mass[list(WHEELS).index(w)] / length for w in cycles.wheels])
             outside = 0.0
         else:
-            motion = cycle_motion(track, pieces, scenario)
+            motion = cycle_motion(track, drive, scenario)
             wear = route_wear(wear_map, motion["time"], motion["v"], motion["ax"], motion["ay"])
             length = float(wear["distance"])
             if not length > 0:

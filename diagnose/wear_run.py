@@ -7,7 +7,7 @@ from __future__ import annotations
 import time as time_module
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -15,6 +15,9 @@ from diagnose.recording import Recording
 from diagnose.wear import Noise, WearDiagnosis, diagnose_wear, measurement_noise
 from diagnose.wear_hypotheses import WearData
 from diagnose.wear_prediction import Cycles, Prediction, predict, read_cycles
+
+if TYPE_CHECKING:  # annotations only
+    from scenarios.schema import DriveScenario
 
 Progress = Callable[[str, int, int], None]
 
@@ -43,7 +46,7 @@ def wear_data(cycles: Cycles, prediction: Prediction, *, relative: float | None 
     return data, noise
 
 
-def diagnose_wear_recording(rec: Recording, scenario: Path, pieces: dict[str, Any], *,
+def diagnose_wear_recording(rec: Recording, scenario: Path, drive: DriveScenario, *,
                             wear_map_file: Path | None = None, method: str = "map",
                             relative: float | None = None, resolution: float | None = None,
                             hypotheses: list[str] | None = None, workers: int = 1,
@@ -65,11 +68,11 @@ def diagnose_wear_recording(rec: Recording, scenario: Path, pieces: dict[str, An
             wear_map = given_map(wear_map_file)
             extra["wear_map"] = str(wear_map_file)
         else:
-            wear_map, path, cached = scenario_map(Path(scenario), pieces, workers=workers,
+            wear_map, path, cached = scenario_map(Path(scenario), drive, workers=workers,
                                                   progress=progress)
             extra["wear_map"] = f"{path} ({'cached' if cached else 'built'} from the "\
                 "scenario over the wear-map manoeuvres)"
-    prediction = predict(cycles, pieces, method=method, wear_map=wear_map, workers=workers,
+    prediction = predict(cycles, drive, method=method, wear_map=wear_map, workers=workers,
                          progress=progress, source=rec.source,
                          scenario=Path(scenario))
     data, noise = wear_data(cycles, prediction, relative=relative, resolution=resolution,

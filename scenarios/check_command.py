@@ -14,6 +14,7 @@ import typer
 
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, default_workers
+from scenarios.schema import DriveInputs
 from toolbox.inputs import load_yaml
 
 #: Core-seconds of one test-rig characterisation of a new tyre at the reference grid (5 mm x
@@ -56,10 +57,10 @@ def _table_plan(tyre_file: Path, workers: int) -> tuple[str, float]:
             f"(cache {cache_directory()})"), seconds
 
 
-def _drive_plan(drive: dict[str, Any]) -> tuple[str, float, float]:
-    track = drive["track"]
-    lap = track.nominal_lap_time() + drive["settings"]["hold_time"]
-    return (f"car {drive['vehicle'].name} over {track.name}: {track.length:.0f} m, "
+def _drive_plan(drive: DriveInputs) -> tuple[str, float, float]:
+    track = drive.track
+    lap = track.nominal_lap_time() + drive.settings["hold_time"]
+    return (f"car {drive.vehicle.name} over {track.name}: {track.length:.0f} m, "
             f"{len(track.sections)} sections, about {lap:.0f} s of driving"), \
         lap / VEHICLE_REAL_TIME_FACTOR, lap
 
@@ -83,8 +84,8 @@ def check_file(file: Path, workers: int) -> list[tuple[str, float]]:
 
     if kind == "drive":
         drive = read_drive_scenario(file)
-        lines = [_table_plan(drive["tyre_file"], workers)] if drive["tyre_file"] else [
-            (f"tyre table {drive['table_file']}: given", 0.0)]
+        lines = [_table_plan(drive.tyre_file, workers)] if drive.tyre_file else [
+            (f"tyre table {drive.table_file}: given", 0.0)]
         text, seconds, _ = _drive_plan(drive)
         return [*lines, (text, seconds)]
     return _run_plan(file, workers)
@@ -112,33 +113,26 @@ def _sweep_plan(file: Path, lap: float, scale: float, wheels: int, workers: int
 def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
     from parrt.grid import build_grid
     from parrt.parameters import load_tyre
-    from scenarios.drive_command import read_drive_scenario
     from scenarios.pipeline import load_run_scenario
 
     scenario = load_run_scenario(file)
-    drive = read_drive_scenario(scenario["drive"])
-    tyre_file = scenario["tyre"] or drive["tyre_file"]
-    lines = [_table_plan(drive["tyre_file"], workers)] if drive["tyre_file"] else [
-        (f"tyre table {drive['table_file']}: given", 0.0)]
+    drive, brush = scenario.drive, scenario.brush
+    lines = [_table_plan(drive.tyre_file, workers)] if drive.tyre_file else [
+        (f"tyre table {drive.table_file}: given", 0.0)]
     text, seconds, lap = _drive_plan(drive)
     lines.append((text, seconds))
-    if tyre_file is None:
-        from toolbox.inputs import InputError
-
-        raise InputError("the wear run needs the tyre's parameters, not only its table",
-                         file=file, key="tyre", expected="tyre: TYRE.yaml here or in the "
-                         "drive scenario")
-    tyre = load_tyre(tyre_file)
-    grid = build_grid(tyre, pitch=scenario["grid"]["pitch"], rows=scenario["grid"]["rows"])
-    wheels = scenario["wheels"]
+    tyre = load_tyre(brush.tyre_file)
+    grid = build_grid(tyre, pitch=brush.grid.pitch, rows=brush.grid.rows)
+    wheels = brush.wheels
     scale = grid.n_theta * grid.y_centres.size / _REFERENCE_BRUSHES
     laps = 1.0
-    if scenario["mileage"] is not None:
+    mileage = scenario.mileage
+    if mileage is not None:
         from scenarios.mileage_run import mileage_plan
 
-        intervals = len(mileage_plan(scenario["mileage"], drive["track"].length).spans())
-        laps += intervals * (2 if scenario["mileage"]["compare"] else 1)
-    if scenario["coupling"] == "coupled":
+        intervals = len(mileage_plan(mileage, drive.track.length).spans())
+        laps += intervals * (2 if mileage.compare_without_feedback else 1)
+    if scenario.coupling == "coupled":
         brush = lap * scale * len(wheels) / 4 / COUPLED_REAL_TIME_FACTOR
     else:
         brush = laps * lap * scale * len(wheels) / BRUSH_REAL_TIME_FACTOR / max(
@@ -146,10 +140,10 @@ def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
     if "sweep" in load_yaml(file):
         return [*lines[:-1], _sweep_plan(file, lap, scale, len(wheels), workers)]
     what = (f"brush tyre {tyre.name} ({grid.n_theta} x {grid.y_centres.size} brushes) on "
-            f"{', '.join(wheels)}, {scenario['coupling']}")
-    if scenario["mileage"] is not None:
-        what += (f", {scenario['mileage']['distance'] / 1e3:g} km of mileage ({laps - 1:.0f} "
-                 f"laps simulated) with {scenario['mileage']['feedback']} feedback")
+            f"{', '.join(wheels)}, {scenario.coupling}")
+    if mileage is not None:
+        what += (f", {mileage.distance / 1e3:g} km of mileage ({laps - 1:.0f} "
+                 f"laps simulated) with {mileage.feedback} feedback")
     lines.append((what, brush))
     return lines
 

@@ -51,6 +51,7 @@ from parrt.stepper import (
     step_size,
     to_wheel_frame,
 )
+from scenarios.schema import DriveScenario
 from vehicle import kernels as vk
 from vehicle.simulation import WHEELS, TyreBlowUpError
 
@@ -283,7 +284,7 @@ class PipelineRun:
     summary: dict[str, Any]
 
 
-def run_coupled(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence[str],
+def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str],
                 chunk: float, *, time_step: float | None = None, until: float | None = None,
                 pitch: float | None = None, rows: int | None = None,
                 spin_implicit: bool = True,
@@ -293,11 +294,11 @@ def run_coupled(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence[s
 
     Parameters
     ----------
-    pieces
-        The validated drive scenario, :func:`scenarios.drive_command.load_drive_scenario`
-        (car, track, driver, settings, the table tyre, scenario text and hash). The table
-        gives the driver's handling curve, the check of the track against the car, and the
-        relaxation lengths of the recorded transient slip; the forces come from the brush tyres.
+    drive
+        The drive scenario, :func:`scenarios.drive_command.load_drive_scenario` (car, track,
+        driver, settings, the table tyre, scenario text and hash). The table tyre gives the
+        driver's handling curve, the check of the track against the car, and the relaxation
+        lengths of the recorded transient slip; the forces come from the brush tyres.
     tyre
         The brush tyre, on all four wheels.
     wheels
@@ -335,8 +336,8 @@ def run_coupled(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence[s
     from vehicle.simulation import run_external
 
     check_wheels(wheels)
-    path, findings = prepared_path(pieces, echo)
-    settings = pieces["settings"]
+    path, findings = prepared_path(drive, echo)
+    settings = drive.settings
     dt = settings["time_step"] if time_step is None else float(time_step)
     tyres = BrushTyres(tyre, chunk, dt, pitch=pitch, rows=rows, spin_implicit=spin_implicit)
 
@@ -344,12 +345,12 @@ def run_coupled(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence[s
         if progress is not None:
             progress("coupled", int(round(100 * share)), 100)
 
-    run = run_external(path, pieces["vehicle"], pieces["tyre"], pieces["driver"], settings,
+    run = run_external(path, drive.vehicle, drive.table_tyre, drive.driver, settings,
                        tyres, time_step=dt, until=until, findings=findings, progress=report)
     grid = tyres.wheels[0].model.grid
     run.extra.update({"tyres": f"brush tyres in the loop ({tyre.name}, {grid.n_theta} x "
                                f"{grid.n_y} brushes)", "coupling": "coupled"})
-    vehicle_run = to_dataset(run, scenario=pieces["text"], scenario_hash=pieces["hash"],
+    vehicle_run = to_dataset(run, scenario=drive.text, scenario_hash=drive.hash,
                              version=__version__)
     start = float(run.record[0, vk.C_T])
     centres, totals, wheel_forces = tyres.chunk_results(start, dt)
@@ -390,7 +391,7 @@ def check_wheels(wheels: Sequence[str]) -> None:
         raise ValueError(f"unknown wheels {unknown}: expected some of {', '.join(WHEELS)}")
 
 
-def prepared_path(pieces: dict[str, Any], echo: Callable[[str], None] | None):
+def prepared_path(drive: DriveScenario, echo: Callable[[str], None] | None):
     """The sampled path with the drivable target, and the sections the car cannot follow
     (reported through ``echo``, as ``parrt drive`` does)."""
     import sys
@@ -399,11 +400,11 @@ def prepared_path(pieces: dict[str, Any], echo: Callable[[str], None] | None):
     from vehicle.simulation import prepare
 
     echo = echo or (lambda text: print(text, file=sys.stderr))
-    for problem in pieces["tyre"].problems():
+    for problem in drive.table_tyre.problems():
         echo(f"warning: {problem}")
-    path = sample(pieces["track"], 0.5)
-    path, findings, _ = prepare(path, pieces["vehicle"], pieces["tyre"],
-                                pieces["driver"]["planning_margin"])
+    path = sample(drive.track, 0.5)
+    path, findings, _ = prepare(path, drive.vehicle, drive.table_tyre,
+                                drive.driver["planning_margin"])
     for finding in findings:
         echo(f"warning: {finding.message()}")
     return path, findings

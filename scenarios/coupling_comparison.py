@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import time as _time
 from collections.abc import Callable, Sequence
-from typing import Any
 
 import numpy as np
 
@@ -19,9 +18,10 @@ from parrt.model import TyreModel
 from parrt.parameters import TyreParameters
 from parrt.simulate import HubHistory
 from scenarios.coupled import PipelineRun, check_wheels, prepared_path
+from scenarios.schema import DriveScenario
 
 
-def run_two_stage(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence[str],
+def run_two_stage(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str],
                   chunk: float, *, until: float | None = None, pitch: float | None = None,
                   rows: int | None = None,
                   progress: Callable[[str, int, int], None] | None = None,
@@ -36,11 +36,11 @@ def run_two_stage(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence
     from vehicle.simulation import run
 
     check_wheels(wheels)
-    path, findings = prepared_path(pieces, echo)
+    path, findings = prepared_path(drive, echo)
     start = _time.perf_counter()
-    drive = run(path, pieces["vehicle"], pieces["tyre"], pieces["driver"], pieces["settings"],
-                findings=findings)
-    vehicle_run = to_dataset(drive, scenario=pieces["text"], scenario_hash=pieces["hash"],
+    car_run = run(path, drive.vehicle, drive.table_tyre, drive.driver, drive.settings,
+                  findings=findings)
+    vehicle_run = to_dataset(car_run, scenario=drive.text, scenario_hash=drive.hash,
                              version=__version__)
     if until is not None:
         vehicle_run = vehicle_run.sel(time=slice(None, until + 1e-9))
@@ -56,7 +56,7 @@ def run_two_stage(pieces: dict[str, Any], tyre: TyreParameters, wheels: Sequence
     wall = _time.perf_counter() - start
     simulated = float(vehicle_run["time"].values[-1] - vehicle_run["time"].values[0])
     summary = {
-        "lap_time_s": round(drive.lap_time, 2),
+        "lap_time_s": round(car_run.lap_time, 2),
         "nominal_lap_time_s": round(path.nominal_lap_time, 2),
         "sections_not_drivable": [f.section for f in findings],
         "real_time_factor": simulated / wall,

@@ -77,9 +77,8 @@ def diagnose_command(
     for name in names or ():
         EFFECTS.get(name, key="--effects")
     with StageProgress() as progress:
-        pieces = load_drive_scenario(scenario, workers=workers, progress=progress, track=False)
-        car = Car(pieces["vehicle"], pieces["tyre"], pieces["driver"], pieces["settings"],
-                  pieces["name"])
+        drive = load_drive_scenario(scenario, workers=workers, progress=progress, track=False)
+        car = Car(drive.vehicle, drive.table_tyre, drive.driver, drive.settings, drive.name)
         result = diagnose(rec, car, effects=names, progress=progress)
     for path in write(result, Path(output), recording=str(recording), scenario=str(scenario)):
         typer.echo(f"wrote {path}")
@@ -115,9 +114,9 @@ def _diagnose_wear(rec, recording: Path, scenario: Path, output: Path, names, wo
     if resolution is not None:
         resolution = WEIGHING_RESOLUTION.check(resolution * 1e-3, key="--weighing-resolution")
     with StageProgress() as progress:
-        pieces = load_drive_scenario(scenario, workers=workers, progress=progress, track=False)
+        drive = load_drive_scenario(scenario, workers=workers, progress=progress, track=False)
         result, predicted, extra = diagnose_wear_recording(
-            rec, scenario, pieces, wear_map_file=wear_map, method=prediction, relative=noise,
+            rec, scenario, drive, wear_map_file=wear_map, method=prediction, relative=noise,
             resolution=resolution, hypotheses=names, workers=workers, progress=progress)
     for note in predicted.notes:
         typer.echo(f"warning: {note}", err=True)

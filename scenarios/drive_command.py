@@ -30,6 +30,7 @@ import typer
 
 from scenarios.cli import app
 from scenarios.progress import WORKERS_HELP, StageProgress, default_workers
+from scenarios.schema import DriveInputs, DriveScenario
 from toolbox.files import check_output_directory
 from toolbox.inputs import InputError, check_keys, key_line, load_yaml, mapping_line, read_text
 
@@ -60,7 +61,7 @@ def scenario_text(data: Any) -> str:
     return stream.getvalue()
 
 
-def read_drive_scenario(file: str | Path, *, track: bool = True) -> dict[str, Any]:
+def read_drive_scenario(file: str | Path, *, track: bool = True) -> DriveInputs:
     """Read and validate a drive scenario and every file it names, without building anything.
 
     ``track=False`` reads a scenario whose track is optional (``parrt diagnose`` drives the
@@ -68,10 +69,9 @@ def read_drive_scenario(file: str | Path, *, track: bool = True) -> dict[str, An
 
     Returns
     -------
-    dict
-        ``vehicle``, ``track``, ``driver``, ``settings`` (validated), ``tyre_file`` (a tyre
-        parameter file, checked) or ``table_file`` (a ready table), ``data`` (the YAML) and
-        ``name``.
+    scenarios.schema.DriveInputs
+        The car, track, driver and simulation settings (validated), the car's tyre parameter
+        file (checked) or its ready table file, the YAML and the name.
 
     Raises
     ------
@@ -92,28 +92,29 @@ def read_drive_scenario(file: str | Path, *, track: bool = True) -> dict[str, An
         raise InputError("give the tyre as exactly one of 'tyre' and 'tyre_table'", file=file,
                          key="tyre", line=mapping_line(data),
                          expected="tyre: TYRE.yaml or tyre_table: tyre_table.nc")
-    out: dict[str, Any] = {
-        "vehicle": load_vehicle(_path(data, "vehicle", file)),
-        "track": load_track(_path(data, "track", file)) if "track" in data else None,
-        "driver": DriverParameters.from_dict(data["driver"], file=file),
-        "settings": SimulationSettings.from_dict(data["simulation"], file=file),
-        "tyre_file": None, "table_file": None, "data": data,
-        "name": read_text(data, "name", file.stem, file=file)}
+    vehicle = load_vehicle(_path(data, "vehicle", file))
+    read_track = load_track(_path(data, "track", file)) if "track" in data else None
+    driver = DriverParameters.from_dict(data["driver"], file=file)
+    settings = SimulationSettings.from_dict(data["simulation"], file=file)
+    name = read_text(data, "name", file.stem, file=file)
+    tyre_file = table_file = None
     if given[0] == "tyre_table":
-        out["table_file"] = _path(data, "tyre_table", file)
+        table_file = _path(data, "tyre_table", file)
     else:
         from parrt.parameters import load_tyre
 
-        out["tyre_file"] = _path(data, "tyre", file)
-        load_tyre(out["tyre_file"])
-    return out
+        tyre_file = _path(data, "tyre", file)
+        load_tyre(tyre_file)
+    return DriveInputs(file=file, name=name, vehicle=vehicle, track=read_track, driver=driver,
+                       settings=settings, tyre_file=tyre_file, table_file=table_file,
+                       data=data)
 
 
 def load_drive_scenario(file: str | Path, *, workers: int = 1,
                         progress: Callable[[str, int, int], None] | None = None,
-                        track: bool = True) -> dict[str, Any]:
+                        track: bool = True) -> DriveScenario:
     """Read and validate a drive scenario (:func:`read_drive_scenario`), then build its tyre
-    table (test rig, cached) or read the one it names; returns its validated pieces.
+    table (test rig, cached) or read the one it names (:func:`build_drive_scenario`).
 
     ``progress(stage, done, total)`` hears of the characterisation's rig points.
 
@@ -122,14 +123,36 @@ def load_drive_scenario(file: str | Path, *, workers: int = 1,
     InputError
         Naming the file, key and line of what cannot be used.
     """
+    return build_drive_scenario(read_drive_scenario(file, track=track), workers=workers,
+                                progress=progress)
+
+
+def build_drive_scenario(read: DriveInputs, *, workers: int = 1,
+                         progress: Callable[[str, int, int], None] | None = None
+                         ) -> DriveScenario:
+    """The drive scenario of validated inputs, with its tyre table characterised on the test
+    rig (cached) or read from the file it names.
+
+    Parameters
+    ----------
+    read
+        :func:`read_drive_scenario`'s record.
+    workers
+        Processes for the characterisation.
+    progress
+        ``progress(stage, done, total)``: ``("characterisation", rig points done, points)``.
+
+    Returns
+    -------
+    scenarios.schema.DriveScenario
+    """
     from vehicle.tyre import TableTyre
 
-    read = read_drive_scenario(file, track=track)
-    if read["table_file"] is not None:
+    if read.table_file is not None:
         import xarray as xr
 
-        tyre = TableTyre.load(read["table_file"])
-        with xr.open_dataset(read["table_file"]) as handle:
+        table_tyre = TableTyre.load(read.table_file)
+        with xr.open_dataset(read.table_file) as handle:
             table = handle.load()
     else:
         from parrt.parameters import load_tyre
@@ -137,42 +160,42 @@ def load_drive_scenario(file: str | Path, *, workers: int = 1,
 
         points = None if progress is None else (
             lambda done, total: progress("characterisation", done, total))
-        table, _ = cached_table(load_tyre(read["tyre_file"]), workers=workers, progress=points)
-        tyre = TableTyre.from_dataset(table, source=f"{read['tyre_file']} (test rig, cached)")
-    text = scenario_text(read["data"])
-    return {"vehicle": read["vehicle"], "track": read["track"], "driver": read["driver"],
-            "settings": read["settings"], "tyre": tyre, "tyre_file": read["tyre_file"],
-            "table": table, "text": text,
-            "hash": hashlib.sha256(text.encode()).hexdigest()[:16], "name": read["name"]}
+        table, _ = cached_table(load_tyre(read.tyre_file), workers=workers, progress=points)
+        table_tyre = TableTyre.from_dataset(table, source=f"{read.tyre_file} (test rig, cached)")
+    text = scenario_text(read.data)
+    return DriveScenario(name=read.name, vehicle=read.vehicle, track=read.track,
+                         driver=read.driver, settings=read.settings, tyre_file=read.tyre_file,
+                         table_tyre=table_tyre, table=table, text=text,
+                         hash=hashlib.sha256(text.encode()).hexdigest()[:16])
 
 
-def run_drive(pieces: dict[str, Any], *, strict: bool = False,
+def run_drive(drive: DriveScenario, *, strict: bool = False,
               scenario: Path | None = None, wheel_tables: Any = None,
               quiet: bool = False) -> tuple[Any, list, dict[str, Any]]:
     """Check the track against the car and drive it; the vehicle run Dataset, the sections the
     car cannot follow, and a summary.
 
     ``wheel_tables`` (:class:`vehicle.tyre.WheelTables`) drives the car on a table per wheel,
-    planned and anticipated on ``pieces["tyre"]``; ``quiet`` leaves out the warnings (a
+    planned and anticipated on ``drive.table_tyre``; ``quiet`` leaves out the warnings (a
     re-drive of a track already reported)."""
     from parrt import __version__
     from vehicle.datasets import to_dataset
     from vehicle.path import sample
     from vehicle.simulation import prepare, run
 
-    for problem in [] if quiet else pieces["tyre"].problems():
+    for problem in [] if quiet else drive.table_tyre.problems():
         typer.echo(f"warning: {problem}", err=True)
-    path = sample(pieces["track"], 0.5)
-    path, findings, _ = prepare(path, pieces["vehicle"], pieces["tyre"],
-                                pieces["driver"]["planning_margin"])
+    path = sample(drive.track, 0.5)
+    path, findings, _ = prepare(path, drive.vehicle, drive.table_tyre,
+                                drive.driver["planning_margin"])
     for finding in [] if quiet else findings:
         typer.echo(f"warning: {finding.message()}", err=True)
     if findings and strict:
         raise InputError(findings[0].message(), file=scenario, key="track",
                          expected="sections the car can follow (or drop --strict)")
-    result = run(path, pieces["vehicle"], pieces["tyre"], pieces["driver"],
-                 pieces["settings"], findings=findings, wheel_tables=wheel_tables)
-    ds = to_dataset(result, scenario=pieces["text"], scenario_hash=pieces["hash"],
+    result = run(path, drive.vehicle, drive.table_tyre, drive.driver, drive.settings,
+                 findings=findings, wheel_tables=wheel_tables)
+    ds = to_dataset(result, scenario=drive.text, scenario_hash=drive.hash,
                     version=__version__)
     summary = {"lap_time_s": round(result.lap_time, 2),
                "nominal_lap_time_s": round(path.nominal_lap_time, 2),
@@ -195,9 +218,9 @@ def drive(scenario: Path = typer.Argument(..., help="drive scenario YAML"),
 
     check_output_directory(output)
     with StageProgress() as progress:
-        pieces = load_drive_scenario(scenario, workers=workers, progress=progress)
+        drive_scenario = load_drive_scenario(scenario, workers=workers, progress=progress)
         progress("vehicle", 0, 1)
-        ds, findings, summary = run_drive(pieces, strict=strict, scenario=scenario)
+        ds, findings, summary = run_drive(drive_scenario, strict=strict, scenario=scenario)
         progress("vehicle", 1, 1)
     target = write_dataset(ds, Path(output) / "vehicle_run.nc")
     typer.echo(f"wrote {target}")

@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from scenarios.schema import MileageSettings
 from toolbox.inputs import InputError, as_float, check_keys, key_line, mapping_line
 from wearmaps.mileage import PROFILE_FEEDBACK, MileagePlan, long_mileage
 
@@ -36,6 +37,7 @@ if TYPE_CHECKING:  # annotations only: `parrt check` reads this module without x
     import xarray as xr
 
     from scenarios.run_modes import LapRun, WheelPool
+    from scenarios.schema import BrushRun, DriveScenario
 
 MILEAGE_KEYS = ("distance", "interval", "feedback", "compare_without_feedback",
                 "refresh_tables")
@@ -48,15 +50,14 @@ MAX_MILEAGE = 1.0e9
 MAX_INTERVALS = 1000
 
 
-def load_mileage(section: Any, *, file: Path, line: int | None) -> dict[str, Any]:
+def load_mileage(section: Any, *, file: Path, line: int | None) -> MileageSettings:
     """Validate the ``mileage:`` section of a run scenario.
 
     Returns
     -------
-    dict
-        ``distance``, ``interval`` [m], ``feedback`` (name), ``compare`` and ``refresh``
-        (bool), and the ``file`` and ``lines`` of the keys, for errors found once the lap
-        length is known.
+    scenarios.schema.MileageSettings
+        The distances [m], the feedback, the flags, and the ``file`` and ``lines`` of the
+        keys, for errors found once the lap length is known.
 
     Raises
     ------
@@ -73,7 +74,7 @@ def load_mileage(section: Any, *, file: Path, line: int | None) -> dict[str, Any
             raise InputError("missing", file=file, key=f"mileage.{key}", line=line,
                              expected="a value: " + ", ".join(REQUIRED_KEYS) + " are needed")
     lines = {key: key_line(section, key) or mapping_line(section) for key in MILEAGE_KEYS}
-    out: dict[str, Any] = {"file": file, "lines": lines}
+    out: dict[str, Any] = {}
     for key in ("distance", "interval"):
         value = as_float(section[key], file=file, key=f"mileage.{key}", line=lines[key])
         if not 0.0 < value <= MAX_MILEAGE:
@@ -92,8 +93,8 @@ def load_mileage(section: Any, *, file: Path, line: int | None) -> dict[str, Any
     PROFILE_FEEDBACK.get(out["feedback"], file=str(file), key="mileage.feedback",
                          line=lines["feedback"])
     updates = PROFILE_FEEDBACK.get(out["feedback"]).updates_tyre
-    for key, name, why in (("compare_without_feedback", "compare", "nothing to compare"),
-                           ("refresh_tables", "refresh", "no worn tyre to characterise")):
+    for key, why in (("compare_without_feedback", "nothing to compare"),
+                     ("refresh_tables", "no worn tyre to characterise")):
         flag = section.get(key, False)
         if not isinstance(flag, bool):
             raise InputError(f"got {flag!r}", file=file, key=f"mileage.{key}",
@@ -102,11 +103,11 @@ def load_mileage(section: Any, *, file: Path, line: int | None) -> dict[str, Any
             raise InputError(f"{why}: the feedback is none", file=file, key=f"mileage.{key}",
                              line=lines[key],
                              expected=f"a feedback that updates the tyre, or no {key}")
-        out[name] = flag
-    return out
+        out[key] = flag
+    return MileageSettings(**out, file=file, lines=lines)
 
 
-def mileage_plan(settings: dict[str, Any], lap_length: float) -> MileagePlan:
+def mileage_plan(settings: MileageSettings, lap_length: float) -> MileagePlan:
     """The plan of a validated ``mileage:`` section (:func:`load_mileage`) for a lap of
     ``lap_length`` [m] (before the run: the track's length; after it: the distance driven).
 
@@ -116,20 +117,20 @@ def mileage_plan(settings: dict[str, Any], lap_length: float) -> MileagePlan:
         ``mileage.interval`` shorter than the lap, naming the scenario file and line
         (:class:`wearmaps.mileage.MileagePlan` checks it too, but knows neither).
     """
-    if not settings["interval"] >= lap_length > 0.0:
-        raise InputError(f"interval {settings['interval']:g} m is shorter than the lap",
-                         file=settings["file"], key="mileage.interval",
-                         line=settings["lines"]["interval"],
+    if not settings.interval >= lap_length > 0.0:
+        raise InputError(f"interval {settings.interval:g} m is shorter than the lap",
+                         file=settings.file, key="mileage.interval",
+                         line=settings.lines["interval"],
                          expected=f"at least one lap, {lap_length:g} m")
-    intervals = math.ceil(settings["distance"] / settings["interval"] - 1e-9)
+    intervals = math.ceil(settings.distance / settings.interval - 1e-9)
     if intervals > MAX_INTERVALS:
-        raise InputError(f"{settings['distance']:g} m in intervals of "
-                         f"{settings['interval']:g} m would simulate {intervals} laps",
-                         file=settings["file"], key="mileage.interval",
-                         line=settings["lines"]["interval"],
+        raise InputError(f"{settings.distance:g} m in intervals of "
+                         f"{settings.interval:g} m would simulate {intervals} laps",
+                         file=settings.file, key="mileage.interval",
+                         line=settings.lines["interval"],
                          expected=f"at most {MAX_INTERVALS} intervals (each one simulates a "
                          "lap of the brush tyres): a longer interval or a shorter distance")
-    return MileagePlan(lap_length, settings["distance"], settings["interval"])
+    return MileagePlan(lap_length, settings.distance, settings.interval)
 
 
 @dataclass
@@ -188,17 +189,19 @@ def worn_wheel_tables(tyre_file: Path, worn: Mapping[str, np.ndarray],
     return WheelTables(tuple(tables))
 
 
-def run_mileage(scenario: dict[str, Any], lap: LapRun, rho: float, cell_area: np.ndarray,
-                pool: WheelPool, progress: Callable[[str, int, int], None] | None = None,
-                pieces: dict[str, Any] | None = None, run_y_centres: np.ndarray | None = None
+def run_mileage(brush: BrushRun, settings: MileageSettings, lap: LapRun, rho: float,
+                cell_area: np.ndarray, pool: WheelPool,
+                progress: Callable[[str, int, int], None] | None = None,
+                drive: DriveScenario | None = None, run_y_centres: np.ndarray | None = None
                 ) -> MileageOutcome:
-    """Wear of the scenario's wheels over ``mileage.distance``, updating every interval.
+    """Wear of the run's wheels over ``settings.distance``, updating every interval.
 
     Parameters
     ----------
-    scenario
-        The validated scenario (:func:`scenarios.pipeline.load_run_scenario`, with
-        ``tyre_file`` resolved).
+    brush
+        The run's brush tyres (:attr:`scenarios.schema.RunScenario.brush`).
+    settings
+        Its ``mileage:`` section (:func:`load_mileage`).
     lap
         The two-stage lap (:class:`scenarios.run_modes.LapRun`): its wear maps are the new
         tyres' lap, its hub histories are replayed on the worn tyres.
@@ -210,10 +213,10 @@ def run_mileage(scenario: dict[str, Any], lap: LapRun, rho: float, cell_area: np
         The :class:`scenarios.run_modes.WheelPool` of the lap.
     progress
         ``progress(stage, done, total)``: ``("mileage", intervals done, intervals)``.
-    pieces, run_y_centres
-        The drive scenario's pieces (:func:`scenarios.drive_command.load_drive_scenario`)
-        and the row centres of the run's grid [m]: needed with ``mileage.refresh_tables``,
-        to drive the car anew on the worn tyres' tables (:func:`worn_wheel_tables`).
+    drive, run_y_centres
+        The drive scenario (:func:`scenarios.drive_command.load_drive_scenario`) and the row
+        centres of the run's grid [m]: needed with ``mileage.refresh_tables``, to drive the
+        car anew on the worn tyres' tables (:func:`worn_wheel_tables`).
 
     Raises
     ------
@@ -227,17 +230,15 @@ def run_mileage(scenario: dict[str, Any], lap: LapRun, rho: float, cell_area: np
     from parrt.simulate import HubHistory
     from scenarios.drive_command import run_drive
 
-    settings = scenario["mileage"]
-    if settings["refresh"] and (pieces is None or run_y_centres is None):
-        raise ValueError("refresh_tables needs the drive scenario's pieces and the run's rows")
-    file, lines = settings["file"], settings["lines"]
-    wheels = scenario["wheels"]
+    if settings.refresh_tables and (drive is None or run_y_centres is None):
+        raise ValueError("refresh_tables needs the drive scenario and the run's rows")
+    file, lines = settings.file, settings.lines
+    wheels = brush.wheels
     distance = lap.vehicle_run["distance"].values
     lap_length = float(distance[-1] - distance[0])
     plan = mileage_plan(settings, lap_length)
-    tread_depth = load_tyre(scenario["tyre_file"]).values["tread_depth"]
+    tread_depth = load_tyre(brush.tyre_file).values["tread_depth"]
     histories = [HubHistory.from_vehicle_run(lap.vehicle_run, wheel) for wheel in wheels]
-    grid = scenario["grid"]
     new_lap = {wheel: lap.wear_mass[k] for k, wheel in enumerate(wheels)}
     ends = np.cumsum(plan.spans())
     replays = []  # distance at which each replay's worn profile was taken [m]
@@ -257,14 +258,14 @@ def run_mileage(scenario: dict[str, Any], lap: LapRun, rho: float, cell_area: np
                     expected="a distance the tread lasts (the worn tyre is simulated while "
                     f"its rows are worn less than 0.9 x {tread_depth * 1e3:.1f} mm)")
         lap_histories = histories
-        if settings["refresh"]:
-            tables = worn_wheel_tables(scenario["tyre_file"], worn, run_y_centres,
-                                       pieces["tyre"], workers=pool.workers)
-            vehicle_run, _, _ = run_drive(pieces, wheel_tables=tables, quiet=True)
+        if settings.refresh_tables:
+            tables = worn_wheel_tables(brush.tyre_file, worn, run_y_centres,
+                                       drive.table_tyre, workers=pool.workers)
+            vehicle_run, _, _ = run_drive(drive, wheel_tables=tables, quiet=True)
             lap_histories = [HubHistory.from_vehicle_run(vehicle_run, wheel)
                              for wheel in wheels]
-        jobs = [(str(scenario["tyre_file"]), history, scenario["chunk"], grid["pitch"],
-                 grid["rows"], worn[wheel], scenario.get("contact", "transient"))
+        jobs = [(str(brush.tyre_file), history, brush.chunk, brush.grid.pitch,
+                 brush.grid.rows, worn[wheel], brush.contact)
                 for wheel, history in zip(wheels, lap_histories, strict=True)]
         outcomes = pool.run(jobs)
         replays.append(travelled)
@@ -275,10 +276,10 @@ def run_mileage(scenario: dict[str, Any], lap: LapRun, rho: float, cell_area: np
         if progress:
             progress("mileage", done, total)
 
-    result = long_mileage(simulate_lap, plan, settings["feedback"], rho, cell_area,
+    result = long_mileage(simulate_lap, plan, settings.feedback, rho, cell_area,
                           progress=intervals)
     baseline = long_mileage(simulate_lap, plan, "none", rho, cell_area) \
-        if settings["compare"] else None
+        if settings.compare_without_feedback else None
     for outcome in (result, baseline):
         if outcome is not None:
             _check_mass(outcome, new_lap, plan, wheels)
@@ -297,7 +298,7 @@ def run_mileage(scenario: dict[str, Any], lap: LapRun, rho: float, cell_area: np
 
 
 def _check_mass(result: xr.Dataset, new_lap: Mapping[str, np.ndarray], plan: MileagePlan,
-                wheels: list[str]) -> None:
+                wheels: tuple[str, ...]) -> None:
     """Per brush = per wheel to 1e-9; without feedback also = laps x the lap's mass."""
     per_brush = result["wear_mass"].sum(dim=("theta_index", "y_index")).values
     per_wheel = result["mass"].values[-1]

@@ -32,6 +32,7 @@ import numpy as np
 from parrt.parameters import INTEGER_PARAMETERS, load_tyre, read_parameter
 from scenarios.mileage_run import load_mileage
 from scenarios.run_modes import COUPLING, LapRun, Progress, WheelPool
+from scenarios.schema import BrushRun, DriveInputs, GridOverride, MileageSettings, RunScenario
 from toolbox.files import atomic_output, netcdf_to
 from toolbox.inputs import (
     InputError,
@@ -54,32 +55,42 @@ DEFAULT_CONTACT = "quasi_steady"  # its error against transient: docs/tyre.md
 GRID_KEYS = {"pitch": "circumferential_pitch", "rows": "lateral_rows"}
 
 
-def load_run_scenario(file: str | Path) -> dict[str, Any]:
-    """Read and validate a ``parrt run`` scenario (keys: module docstring).
+def load_run_scenario(file: str | Path) -> RunScenario:
+    """Read and validate a ``parrt run`` scenario (keys: module docstring) and the drive
+    scenario it names (:func:`scenarios.drive_command.read_drive_scenario`; nothing built).
+
+    Returns
+    -------
+    scenarios.schema.RunScenario
+        With the brush tyre's file resolved (the run's ``tyre:``, else the drive scenario's).
 
     Raises
     ------
     InputError
         Naming the file, the key (``mileage.<key>`` inside that section), its line, what was
-        expected and the closest valid names.
+        expected and the closest valid names; also a run without a brush tyre file (its car
+        driving on a given table) and refreshed tables for a car not on the brush tyre.
     """
+    from scenarios.drive_command import read_drive_scenario
+
     file = Path(file)
     data = load_yaml(file)
     check_keys(data, SCENARIO_KEYS, file=file, section="", required=("drive", "wheels", "chunk"))
-    drive = Path(os.path.normpath(file.parent / str(data["drive"])))
-    if not drive.is_file():
-        raise InputError(f"no file {drive}", file=file, key="drive", line=key_line(data, "drive"),
+    drive_file = Path(os.path.normpath(file.parent / str(data["drive"])))
+    if not drive_file.is_file():
+        raise InputError(f"no file {drive_file}", file=file, key="drive",
+                         line=key_line(data, "drive"),
                          expected="a `parrt drive` scenario file, relative to this one")
     wheels = _load_wheels(data, file)
     chunk = as_float(data["chunk"], file=file, key="chunk", line=key_line(data, "chunk"))
     if not 1e-4 <= chunk <= 0.05:
         raise InputError(f"chunk = {chunk:g} s", file=file, key="chunk",
                          line=key_line(data, "chunk"), expected="1e-4 <= chunk <= 0.05 s")
-    tyre = None
+    tyre_file = None
     if "tyre" in data:
-        tyre = Path(os.path.normpath(file.parent / str(data["tyre"])))
-        if not tyre.is_file():
-            raise InputError(f"no file {tyre}", file=file, key="tyre",
+        tyre_file = Path(os.path.normpath(file.parent / str(data["tyre"])))
+        if not tyre_file.is_file():
+            raise InputError(f"no file {tyre_file}", file=file, key="tyre",
                              line=key_line(data, "tyre"), expected="a tyre parameter file")
     coupling = str(data.get("coupling", "two_stage"))
     contact = str(data.get("contact", DEFAULT_CONTACT))
@@ -96,16 +107,43 @@ def load_run_scenario(file: str | Path) -> dict[str, Any]:
                          expected="coupling: two_stage with a mileage section (its intervals "
                          "replay the lap's hub histories on the worn brush tyre alone; a "
                          "coupled lap would need the car driven anew on the worn tyres)")
+    name = read_text(data, "name", file.stem, file=file)
+    grid = _load_grid(data, file)
+    drive = read_drive_scenario(drive_file)
+    brush_tyre_file = _brush_tyre_file(tyre_file, drive, mileage, file)
     text = file.read_text(encoding="utf-8")
-    return {"file": file, "name": read_text(data, "name", file.stem, file=file), "drive": drive,
-            "tyre": tyre, "wheels": wheels, "chunk": chunk, "coupling": coupling,
-            "contact": contact,
-            "grid": _load_grid(data, file), "mileage": mileage, "text": text,
-            "hash": hashlib.sha256(text.encode()).hexdigest()[:16]}
+    return RunScenario(
+        file=file, name=name, drive=drive,
+        brush=BrushRun(tyre_file=brush_tyre_file, wheels=wheels, chunk=chunk, grid=grid,
+                       contact=contact),
+        coupling=coupling, mileage=mileage, text=text,
+        hash=hashlib.sha256(text.encode()).hexdigest()[:16])
 
 
-def _load_wheels(data: Any, file: Path) -> list[str]:
-    """``wheels:`` → a non-empty list of distinct wheel labels, in the file's order."""
+def _brush_tyre_file(given: Path | None, drive: DriveInputs, mileage: MileageSettings | None,
+                     file: Path) -> Path:
+    """The brush tyre's parameter file: the run's ``tyre:`` (``given``), else the drive
+    scenario's; with refreshed tables it must be the car's tyre."""
+    brush_tyre_file = given or drive.tyre_file
+    if brush_tyre_file is None:
+        raise InputError("the wear run needs the tyre's parameters, not only its table",
+                         file=file, key="tyre", expected="tyre: TYRE.yaml here or "
+                         "in the drive scenario")
+    if mileage is not None and mileage.refresh_tables and (
+            drive.tyre_file is None
+            or Path(drive.tyre_file).resolve() != Path(brush_tyre_file).resolve()):
+        # the worn tables are the brush tyre's own: the lap's car must have driven on it too
+        raise InputError(
+            f"the car drives on {drive.tyre_file or 'a given tyre table'}, the brush tyre "
+            f"is {brush_tyre_file}", file=file, key="mileage.refresh_tables",
+            line=mileage.lines["refresh_tables"],
+            expected="a drive scenario whose `tyre:` is the run's tyre (the refreshed car "
+            "drives on the brush tyre's worn tables)")
+    return brush_tyre_file
+
+
+def _load_wheels(data: Any, file: Path) -> tuple[str, ...]:
+    """``wheels:`` → a non-empty tuple of distinct wheel labels, in the file's order."""
     given, line = data["wheels"], key_line(data, "wheels")
     expected = "a list of distinct wheels out of " + ", ".join(WHEELS) + ", e.g. [LF, RF]"
     if not isinstance(given, list) or not given:
@@ -121,14 +159,14 @@ def _load_wheels(data: Any, file: Path) -> list[str]:
             raise InputError(f"wheel {wheel} given twice", file=file, key="wheels", line=line,
                              expected=expected)
         wheels.append(wheel)
-    return wheels
+    return tuple(wheels)
 
 
-def _load_grid(data: Any, file: Path) -> dict[str, float | int | None]:
-    """``grid:`` → ``{"pitch": [m] or None, "rows": int or None}`` (None: the tyre's own)."""
+def _load_grid(data: Any, file: Path) -> GridOverride:
+    """``grid:`` → pitch [m] and rows, each None where the tyre's own is kept."""
     out: dict[str, float | int | None] = {"pitch": None, "rows": None}
     if "grid" not in data:
-        return out
+        return GridOverride()
     section = data["grid"]
     if not hasattr(section, "items") or not section:
         raise InputError(f"got {section!r}", file=file, key="grid", line=key_line(data, "grid"),
@@ -139,7 +177,7 @@ def _load_grid(data: Any, file: Path) -> dict[str, float | int | None]:
             # the bounds are the tyre parameter's own (parrt.parameters)
             value = read_parameter(section, key, symbol, file=file, name=f"grid.{key}")
             out[key] = int(value) if symbol in INTEGER_PARAMETERS else value
-    return out
+    return GridOverride(**out)
 
 
 def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
@@ -165,7 +203,7 @@ def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
     """
     from parrt.grid import build_grid
     from parrt.plots import combined_slip_diagram
-    from scenarios.drive_command import load_drive_scenario
+    from scenarios.drive_command import build_drive_scenario
     from scenarios.mileage_run import mileage_plan, run_mileage
     from wearmaps.datasets import results_dataset, with_mileage
     from wearmaps.maps import (
@@ -178,37 +216,23 @@ def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
     from wearmaps.report import summary_row, wheel_order_note, write_report
 
     scenario = load_run_scenario(file)
-    pieces = load_drive_scenario(scenario["drive"], workers=workers, progress=progress)
-    scenario["tyre_file"] = scenario["tyre"] or pieces["tyre_file"]
-    if scenario["tyre_file"] is None:
-        raise InputError("the wear run needs the tyre's parameters, not only its table",
-                         file=scenario["file"], key="tyre", expected="tyre: TYRE.yaml here or "
-                         "in the drive scenario")
-    tyre = load_tyre(scenario["tyre_file"])
-    if scenario["mileage"] is not None and scenario["mileage"]["refresh"] and (
-            pieces["tyre_file"] is None
-            or Path(pieces["tyre_file"]).resolve() != Path(scenario["tyre_file"]).resolve()):
-        # the worn tables are the brush tyre's own: the lap's car must have driven on it too
-        raise InputError(
-            f"the car drives on {pieces['tyre_file'] or 'a given tyre table'}, the brush tyre "
-            f"is {scenario['tyre_file']}", file=scenario["file"], key="mileage.refresh_tables",
-            line=scenario["mileage"]["lines"]["refresh_tables"],
-            expected="a drive scenario whose `tyre:` is the run's tyre (the refreshed car "
-            "drives on the brush tyre's worn tables)")
-    if scenario["mileage"] is not None:
+    brush = scenario.brush
+    drive = build_drive_scenario(scenario.drive, workers=workers, progress=progress)
+    tyre = load_tyre(brush.tyre_file)
+    if scenario.mileage is not None:
         # an interval shorter than the lap is refused before the minutes of the lap
-        mileage_plan(scenario["mileage"], pieces["track"].length)
-    mode = COUPLING.get(scenario["coupling"])
-    wheels = scenario["wheels"]
+        mileage_plan(scenario.mileage, drive.track.length)
+    mode = COUPLING.get(scenario.coupling)
+    wheels = brush.wheels
     with WheelPool(workers, len(wheels)) as pool:
-        lap = mode.run(scenario, pieces, tyre, pool, progress)
+        lap = mode.run(brush, drive, tyre, pool, progress)
         # the lap's mass is checked before a mileage builds on it
         sections = [str(s) for s in lap.vehicle_run["track_section"].values]
         section_mass = _section_mass(lap, len(sections))
-        grid = build_grid(tyre, pitch=scenario["grid"]["pitch"], rows=scenario["grid"]["rows"])
+        grid = build_grid(tyre, pitch=brush.grid.pitch, rows=brush.grid.rows)
         rho = tyre.values["rho"]
-        mileage = None if scenario["mileage"] is None else run_mileage(
-            scenario, lap, rho, grid.area, pool, progress, pieces=pieces,
+        mileage = None if scenario.mileage is None else run_mileage(
+            brush, scenario.mileage, lap, rho, grid.area, pool, progress, drive=drive,
             run_y_centres=grid.y_centres)
     vehicle_run, wear_mass = lap.vehicle_run, lap.wear_mass
     depth = rubber_depth(wear_mass, rho, grid.area)
@@ -223,10 +247,9 @@ def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
     tyre_runs = xr.concat(lap.tyre_runs, dim="wheel")
     ratios = rates / rates.max()
     notes = {
-        "note_coupling": f"{scenario['coupling']}: {mode.__doc__}",
+        "note_coupling": f"{scenario.coupling}: {mode.__doc__}",
         "note_grid": f"{grid.n_theta} x {grid.y_centres.size} brushes"
-                     + (" (grid override)" if any(v is not None for v in
-                                                  scenario["grid"].values()) else ""),
+                     + (" (grid override)" if brush.grid.overridden else ""),
         "note_lap": f"lap {lap.summary['lap_time_s']} s over {distance:.0f} m; Table 2 "
                     f"implies {lap.summary['nominal_lap_time_s']} s",
         "note_not_drivable": ", ".join(lap.summary["sections_not_drivable"]) or "none",
@@ -237,8 +260,8 @@ def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
     results = results_dataset(wheels, grid.theta, grid.y_centres, wear_mass, depth,
                               transverse_profile(depth), sections, section_mass, rates,
                               band_rates, distance,
-                              tyre_runs, vehicle_run, scenario["text"], scenario["hash"],
-                              {**notes, "tyre": tyre.name, "coupling": scenario["coupling"],
+                              tyre_runs, vehicle_run, scenario.text, scenario.hash,
+                              {**notes, "tyre": tyre.name, "coupling": scenario.coupling,
                                # what the depth rates need, so they can be derived from
                                # this file's masses (a wear map's, a route's)
                                "tread_density_kg_m3": float(rho),
@@ -248,14 +271,14 @@ def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
     if mileage is not None:
         results = with_mileage(results, mileage.result, mileage.baseline,
                                mileage.rms_fy_difference)
-        results.attrs["mileage_refresh_tables"] = int(scenario["mileage"]["refresh"])
+        results.attrs["mileage_refresh_tables"] = int(scenario.mileage.refresh_tables)
         results.attrs["note_mileage"] = (
             f"{mileage.result.attrs['profile_feedback']} feedback over "
             f"{mileage.result['distance'].values[-1] / 1e3:g} km, updated every "
             f"{mileage.result.attrs['update_interval_m'] / 1e3:g} km; {mileage.laps_simulated} "
             "laps of the brush tyres simulated; "
             + ("the car driven anew every interval on each wheel's worn-tyre table"
-               if scenario["mileage"]["refresh"] else
+               if scenario.mileage.refresh_tables else
                "the car and its tyre table are not refreshed from the worn tyre"))
     rows = [summary_row(wheel, wear_mass[k], distance, rates[k], ratios[k],
                         tyre_runs["Fy_difference"].values[k]
@@ -270,10 +293,10 @@ def run_scenario(file: str | Path, out: str | Path | None, *, workers: int = 1,
             atomic_output(out / "report.html") as report_file:
         netcdf_to(results, results_file)
         with tempfile.TemporaryDirectory() as folder:
-            figure = combined_slip_diagram(pieces["table"], "Fy", Path(folder) / "circle.png")
+            figure = combined_slip_diagram(drive.table, "Fy", Path(folder) / "circle.png")
             extra = {"Friction circle of the tyre (test rig)": base64.b64encode(
                 figure.read_bytes()).decode()}
-        write_report(results, report_file, scenario["name"], rows, extra)
+        write_report(results, report_file, scenario.name, rows, extra)
     return results, rows
 
 

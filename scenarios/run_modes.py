@@ -22,6 +22,9 @@ from toolbox.registry import Registry
 if TYPE_CHECKING:  # annotations only: `parrt check` reads this module without xarray
     import xarray as xr
 
+    from parrt.parameters import TyreParameters
+    from scenarios.schema import BrushRun, DriveScenario
+
 Progress = Callable[[str, int, int], None]
 
 
@@ -49,7 +52,14 @@ class LapRun:
 
 
 class _Mode:
-    """A coupling mode: how the car and the brush tyres are run over the lap."""
+    """A coupling mode: how the car and the brush tyres are run over the lap.
+
+    ``run(brush, drive, tyre, pool, progress)`` takes the run's
+    :class:`scenarios.schema.BrushRun`, the :class:`scenarios.schema.DriveScenario`, the brush
+    tyre's parameters (the coupled mode runs them in the car's loop; the two-stage chain
+    loads ``brush.tyre_file`` in each worker), the :class:`WheelPool` and a progress callback,
+    and returns a :class:`LapRun`.
+    """
 
     def __init__(self, run: Callable[..., LapRun], replays: bool, doc: str) -> None:
         self.run = run
@@ -121,34 +131,31 @@ class WheelPool:
         return outcomes
 
 
-def _two_stage(scenario: dict[str, Any], pieces: dict[str, Any], tyre, pool: WheelPool,
-               progress: Progress | None) -> LapRun:
+def _two_stage(brush: BrushRun, drive: DriveScenario, tyre: TyreParameters | None,
+               pool: WheelPool, progress: Progress | None) -> LapRun:
     from parrt.simulate import HubHistory
     from scenarios.drive_command import run_drive
 
     if progress:
         progress("vehicle", 0, 1)
-    vehicle_run, _, summary = run_drive(pieces)
+    vehicle_run, _, summary = run_drive(drive)
     if progress:
         progress("vehicle", 1, 1)
-        progress("tyres", 0, len(scenario["wheels"]))
-    grid = scenario["grid"]
-    jobs = [(str(scenario["tyre_file"]), HubHistory.from_vehicle_run(vehicle_run, wheel),
-             scenario["chunk"], grid["pitch"], grid["rows"], None,
-             scenario.get("contact", "transient"))
-            for wheel in scenario["wheels"]]
+        progress("tyres", 0, len(brush.wheels))
+    jobs = [(str(brush.tyre_file), HubHistory.from_vehicle_run(vehicle_run, wheel),
+             brush.chunk, brush.grid.pitch, brush.grid.rows, None, brush.contact)
+            for wheel in brush.wheels]
     outcomes = pool.run(jobs, progress)
     return LapRun(vehicle_run, [o[0] for o in outcomes], np.stack([o[1] for o in outcomes]),
                   {**summary, "coupling": "two_stage"})
 
 
-def _coupled(scenario: dict[str, Any], pieces: dict[str, Any], tyre, pool: WheelPool,
-             progress: Progress | None) -> LapRun:
+def _coupled(brush: BrushRun, drive: DriveScenario, tyre: TyreParameters | None,
+             pool: WheelPool, progress: Progress | None) -> LapRun:
     from scenarios.coupled import run_coupled
 
-    run = run_coupled(pieces, tyre, scenario["wheels"], scenario["chunk"],
-                      pitch=scenario["grid"]["pitch"], rows=scenario["grid"]["rows"],
-                      progress=progress)
+    run = run_coupled(drive, tyre, brush.wheels, brush.chunk, pitch=brush.grid.pitch,
+                      rows=brush.grid.rows, progress=progress)
     return LapRun(run.vehicle_run, run.tyre_runs, np.stack([s.wear_mass for s in run.states]),
                   {**run.summary, "coupling": "coupled"})
 

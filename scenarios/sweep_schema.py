@@ -119,27 +119,26 @@ def _files(scenario: Path, data: Mapping, modes: list[str]
            ) -> tuple[dict[str, Path], dict[str, Any], Path | None]:
     """The files of the run (paths) and their parsed contents, checked for the sweep, and the
     car's ready table if it drives on one (fixed_hubs only)."""
-    from scenarios.drive_command import read_drive_scenario
     from scenarios.pipeline import load_run_scenario
 
     run = load_run_scenario(scenario)
-    drive = read_drive_scenario(run["drive"])
-    table = drive["table_file"]
+    drive = run.drive
+    table = drive.table_file
     if table is not None and "redrive" in modes:
         raise InputError("the car drives on a given table, which a virtual tyre cannot "
-                         "change", file=run["drive"], key="tyre_table",
+                         "change", file=drive.file, key="tyre_table",
                          expected="tyre: TYRE.yaml, so each virtual tyre is characterised "
                          "(or sweep.modes: [fixed_hubs])")
-    brush = run["tyre"] or drive["tyre_file"]
-    if table is None and Path(brush).resolve() != Path(drive["tyre_file"]).resolve():
-        raise InputError(f"the brush tyre {brush} is not the car's tyre {drive['tyre_file']}",
+    brush = run.brush.tyre_file
+    if table is None and Path(brush).resolve() != Path(drive.tyre_file).resolve():
+        raise InputError(f"the brush tyre {brush} is not the car's tyre {drive.tyre_file}",
                          file=scenario, key="tyre", line=key_line(data, "tyre"),
                          expected="one tyre for the car and the brush model: the sweep "
                          "changes both")
-    raw = load_yaml(run["drive"])
-    paths = {"run": scenario, "drive": Path(run["drive"]), "tyre": Path(brush),
-             "vehicle": Path(run["drive"]).parent / str(raw["vehicle"]),
-             "track": Path(run["drive"]).parent / str(raw["track"])}
+    raw = drive.data
+    paths = {"run": scenario, "drive": drive.file, "tyre": Path(brush),
+             "vehicle": drive.file.parent / str(raw["vehicle"]),
+             "track": drive.file.parent / str(raw["track"])}
     return paths, {kind: load_yaml(path) for kind, path in paths.items()}, table
 
 

@@ -98,8 +98,8 @@ def test_cycles_on_track_files_are_driven_by_the_car(folder):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         rec = load_recording(csv, cmap)
-        pieces = load_drive_scenario(folder / "car.yaml", track=False)
-        prediction = predict(read_cycles(rec), pieces, wear_map=wc.wear_map(),
+        drive = load_drive_scenario(folder / "car.yaml", track=False)
+        prediction = predict(read_cycles(rec), drive, wear_map=wc.wear_map(),
                              scenario=folder / "car.yaml")
     # the curves are taken at v^2 / r: the severer track predicts more wear on every wheel
     assert np.all(prediction.rate[1] > prediction.rate[0])

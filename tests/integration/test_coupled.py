@@ -9,6 +9,8 @@ on its own below).
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -59,9 +61,9 @@ def drive_files(tmp_path_factory, coarse_tyre):
 
 @pytest.fixture(scope="module")
 def runs(drive_files, coarse_tyre):
-    pieces = load_drive_scenario(drive_files["cruise"])
-    coupled = run_coupled(pieces, coarse_tyre, WHEELS, CHUNK, until=UNTIL, echo=print)
-    two_stage = run_two_stage(pieces, coarse_tyre, WHEELS, CHUNK, until=UNTIL, echo=print)
+    drive = load_drive_scenario(drive_files["cruise"])
+    coupled = run_coupled(drive, coarse_tyre, WHEELS, CHUNK, until=UNTIL, echo=print)
+    two_stage = run_two_stage(drive, coarse_tyre, WHEELS, CHUNK, until=UNTIL, echo=print)
     return coupled, two_stage
 
 
@@ -117,7 +119,7 @@ def test_the_car_drives_on_the_brush_tyres(runs, drive_files):
         assert np.sqrt(np.mean((recorded - means) ** 2)) < 0.05 * scale
     curve = (vehicle_run["section"].values == "B") & (time > 3.0)
     assert curve.sum() > 100
-    mass = load_drive_scenario(drive_files["cruise"])["vehicle"]["mass"]
+    mass = load_drive_scenario(drive_files["cruise"]).vehicle["mass"]
     ay = vehicle_run["ay"].values[curve].mean()
     assert ay < -3.0  # right-hand curve
     lateral = vehicle_run["Fy"].sum("wheel").values[curve].mean()
@@ -173,10 +175,10 @@ def test_start_stop_and_hold_on_brush_tyres_is_stable(drive_files, coarse_tyre):
     it decays slowly (the same at half the vehicle step: the tyre's physics, not the
     coupling's); it must not grow.
     """
-    pieces = load_drive_scenario(drive_files["tiny"])
-    settings = pieces["settings"]
-    pieces["settings"] = SimulationSettings({**settings.values, "hold_time": 1.0})
-    run = run_coupled(pieces, coarse_tyre, WHEELS, CHUNK, echo=print)
+    drive = load_drive_scenario(drive_files["tiny"])
+    drive = dataclasses.replace(drive, settings=SimulationSettings(
+        {**drive.settings.values, "hold_time": 1.0}))
+    run = run_coupled(drive, coarse_tyre, WHEELS, CHUNK, echo=print)
     ds = run.vehicle_run
     t = ds["time"].values
     assert all(np.isfinite(ds[v].values).all() for v in ("Fx", "Fy", "vx", "wheel_speed"))
@@ -219,9 +221,9 @@ def test_a_tyre_blow_up_names_the_wheel_time_and_section(drive_files, coarse_tyr
         return original(self, vx, vy, spin, camber, fz, dt)
 
     monkeypatch.setattr(WheelTyre, "advance", poisoned)
-    pieces = load_drive_scenario(drive_files["tiny"])
+    drive = load_drive_scenario(drive_files["tiny"])
     with pytest.raises(RunError) as caught:
-        run_coupled(pieces, coarse_tyre, WHEELS, CHUNK, echo=print)
+        run_coupled(drive, coarse_tyre, WHEELS, CHUNK, echo=print)
     error = caught.value
     assert error.wheel == "LR"
     assert error.section in ("A", "B", "C") and 0.5 < error.time < 5.0

@@ -48,18 +48,19 @@ def test_the_coupling_modes_are_named_entries():
 
 def test_the_mileage_scenario_is_valid():
     loaded = load_run_scenario(ROOT / "scenarios" / "ideal_track_mileage.yaml")
-    assert loaded["coupling"] == "two_stage"
-    assert loaded["grid"] == {"pitch": 0.01, "rows": 12}
-    mileage = loaded["mileage"]
-    assert (mileage["distance"], mileage["interval"], mileage["feedback"], mileage["compare"]) \
-        == (160000.0, 16000.0, "footprint", True)
-    assert not mileage["refresh"]
+    assert loaded.coupling == "two_stage"
+    assert (loaded.brush.grid.pitch, loaded.brush.grid.rows) == (0.01, 12)
+    mileage = loaded.mileage
+    assert (mileage.distance, mileage.interval, mileage.feedback,
+            mileage.compare_without_feedback) == (160000.0, 16000.0, "footprint", True)
+    assert not mileage.refresh_tables
     refreshed = load_run_scenario(ROOT / "scenarios" / "ideal_track_mileage_refreshed.yaml")
-    assert refreshed["mileage"]["refresh"]
+    assert refreshed.mileage.refresh_tables
     # the same run but for the refresh
-    for key in ("distance", "interval", "feedback", "compare"):
-        assert refreshed["mileage"][key] == mileage[key]
-    assert (refreshed["grid"], refreshed["wheels"]) == (loaded["grid"], loaded["wheels"])
+    for key in ("distance", "interval", "feedback", "compare_without_feedback"):
+        assert getattr(refreshed.mileage, key) == getattr(mileage, key)
+    assert (refreshed.brush.grid, refreshed.brush.wheels) == (loaded.brush.grid,
+                                                              loaded.brush.wheels)
 
 
 def test_an_unknown_coupling_lists_the_valid_ones(tmp_path):
@@ -333,7 +334,7 @@ def test_a_mileage_of_more_laps_than_a_run_can_simulate_is_refused_before_the_la
     extra = MILEAGE.replace("distance: 150000", "distance: 1e8").replace(
         "interval: 50000", "interval: 20")
     file = scenario(tmp_path, extra)
-    settings = load_run_scenario(file)["mileage"]
+    settings = load_run_scenario(file).mileage
     with pytest.raises(InputError, match=f"at most {MAX_INTERVALS} intervals") as info:
         mileage_plan(settings, 13.0)
     assert info.value.key == "mileage.interval"
