@@ -304,13 +304,16 @@ def test_refreshed_tables_drive_the_car_anew_on_each_wheels_worn_tyre(tmp_path, 
 
 def test_refreshed_tables_need_the_car_on_the_brush_tyre(tmp_path):
     """The refreshed car drives on the brush tyre's worn tables; a lap driven on another
-    table (here the drive scenario's analytic one) is refused before any work."""
+    table (here the drive scenario's analytic one) is refused before any work, by `parrt
+    check` as by `parrt run`."""
     file = scenario(tmp_path, COARSE_GRID + REFRESHED)
     with pytest.raises(InputError, match="brush tyre") as caught:
         run_scenario(file, tmp_path / "out")
     assert caught.value.key == "mileage.refresh_tables"
     assert caught.value.line == line_of(file, "refresh_tables")
     assert not (tmp_path / "out").exists()
+    # found when the scenario is read, so `parrt check` refuses it too
+    assert main(["check", str(file)]) == 2
 
 
 @pytest.mark.parametrize(("wheels", "fragment"), [
