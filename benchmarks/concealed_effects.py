@@ -55,7 +55,8 @@ def _diagnose(path: str, always_fit: bool = False) -> dict:
             "after": d.heldout_error_after, "wall": time.perf_counter() - start,
             "length": d.replay.length,
             "evaluations": d.evaluations, "energies": d.energies, "fits": d.fits,
-            "mismatching": d.mismatching, "ranking": d.ranking}
+            "mismatching": d.mismatching, "ranking": d.ranking,
+            "calibration": d.calibration.factors, "strained": d.strained}
 
 
 def _overlap(found: list, spans: list, length: float, margin: float = 30.0) -> bool:

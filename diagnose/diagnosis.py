@@ -1,7 +1,8 @@
 """The diagnosis of a recording: calibrate, locate the mismatch, try every hypothesis, decide.
 
 1. Replay the recording on the nominal car (:mod:`diagnose.replay`) and calibrate its uncertain
-   parameters (:mod:`diagnose.calibration`).
+   parameters (:mod:`diagnose.calibration`); a calibration that strains a factor beyond what
+   the car's file can be wrong by has taken up missing physics, and is done again within it.
 2. Residuals per series, normalised by the recording's own noise; a series mismatches where
    its held-out residual stands above the noise by more than :data:`MISMATCH` (the replay's
    own floor, the scale a correct model reaches on noisy data).
@@ -16,18 +17,27 @@ from __future__ import annotations
 
 import time as time_module
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from diagnose import compare
-from diagnose.calibration import CALIBRATED, Calibration, apply, calibrate
+from diagnose.calibration import (
+    CALIBRATED,
+    PLAUSIBLE,
+    UNCERTAINTY,
+    Calibration,
+    apply,
+    calibrate,
+)
+from diagnose.calibration import strained as strained_factors
 from diagnose.features import Term, sparse_terms
 from diagnose.floor import replay_floor
 from diagnose.hypotheses import (
     Candidate,
     Evaluator,
     Fit,
+    calibration_columns,
     candidates,
     fit_candidate,
     heldout_energy,
@@ -123,6 +133,10 @@ class Diagnosis:
     #: every hypothesis fitted, with its held-out energy per series (for the benchmark's study
     #: of the decision rule)
     fits: list = field(default_factory=list, repr=False)
+    #: factor → its free calibration, where that was strained
+    #: (:func:`diagnose.calibration.strained`; the calibration then kept within
+    #: :data:`diagnose.calibration.PLAUSIBLE` uncertainties of the file)
+    strained: dict = field(default_factory=dict)
 
 
 def excess(energy: np.ndarray, floor: np.ndarray) -> np.ndarray:
@@ -244,6 +258,17 @@ def _verdict_text(fit: Fit, parameters: dict, locations: list[Location], before:
             f"it the held-out error falls from {before:.2f} to {after:.2f} (noise units).")
 
 
+def _strain_text(strained: dict[str, float]) -> str:
+    """What the free calibration took up, in words."""
+    said = ", ".join(f"{name.replace('_', ' ')} to {factor:.2f} of its file "
+                     f"({abs(factor - 1.0) / UNCERTAINTY[name]:.1f} times the file's "
+                     f"{UNCERTAINTY[name]:.0%} uncertainty)"
+                     for name, factor in strained.items())
+    return (f"Calibrated freely, the car took {said}: more than a car's file can be wrong by, "
+            f"so the calibration had taken up physics the model lacks and was kept within "
+            f"{PLAUSIBLE:g} uncertainties of the file.")
+
+
 def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
              progress: Callable[[str, int, int], None] | None = None,
              calibrate_first: bool = True, always_fit: bool = False) -> Diagnosis:
@@ -271,8 +296,15 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
                 if not (replay.mode == "inputs" and c in INPUTS)]
     comp = compare.prepare(rec, replay, channels, car.vehicle)
     ev = Evaluator(replay, comp, car)
+    strained: dict[str, float] = {}
     if calibrate_first:
         cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car)
+        strained = strained_factors(cal.factors)
+        if strained:
+            # the free fit took up with the car's factors what the model lacks: calibrated
+            # again within the file's uncertainty, the missing physics shows in the residual
+            cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car,
+                            plausible=True)
     else:
         cal = Calibration({p.name: 1.0 for p in CALIBRATED},
                           {p.name: 0.0 for p in CALIBRATED}, float("nan"), 0)
@@ -297,14 +329,19 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     names = list(effects) if effects is not None else [n for n in EFFECTS.names()
                                                         if n != "none"]
     fits: list[Fit] = []
+    fit_calibrations: dict[int, Calibration] = {}  # the car each fit was made on
     screened: list[tuple[float, Candidate, np.ndarray]] = []
     if mismatching or always_fit:
         cands = [c for n in names for c in candidates(ev, baseline, EFFECTS.get(n))]
+        # where the calibration was strained, each effect is screened with it refitted
+        columns = (calibration_columns(ev, car, cal, baseline, plausible=True)
+                   if strained else None)
+        ev.car = apply(car, cal.factors)
         # every candidate screened by a linearised fit, the most promising fitted in full
         for i, cand in enumerate(cands):
             if progress:
                 progress("hypotheses", i, len(cands) + FULL_FITS)
-            screened.append((*screen(ev, baseline, cand), cand))
+            screened.append((*screen(ev, baseline, cand, columns), cand))
         screened.sort(key=lambda x: -x[0])
         kept, seen = [], set()
         for gain, estimate, cand in screened:
@@ -317,9 +354,19 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
         for i, (cand, estimate) in enumerate(kept):
             if progress:
                 progress("hypotheses", len(cands) + i, len(cands) + FULL_FITS)
+            n_free = len(cand.parameters())
+            start_cal = cal
+            if columns is not None:
+                # on the car the joint screening gave back what the calibration had taken up
+                start_cal = replace(cal, factors={
+                    p.name: cal.factors[p.name] + float(step)
+                    for p, step in zip(CALIBRATED, estimate[n_free:], strict=True)})
+                ev.car = apply(car, start_cal.factors)
             # from where the screening's linear fit puts it (an effect flat at neutral, as a
             # road's grip below the limit, gives a least-squares start nowhere to go)
-            fits.append(fit_candidate(ev, cand, start=estimate))
+            fits.append(fit_candidate(ev, cand, start=estimate[:n_free]))
+            fit_calibrations[id(fits[-1])] = start_cal
+            ev.car = apply(car, cal.factors)
         if progress:
             progress("hypotheses", len(cands) + FULL_FITS, len(cands) + FULL_FITS)
 
@@ -340,9 +387,10 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     # each hypothesis fitted in full is refitted jointly with the calibration: what the
     # calibration took of the effect before it was modelled (a yaw offset taken up by the
     # tyre's lateral factor and the load distribution) is given back
-    calibrations = {id(f): cal for f in fits}
+    calibrations = {id(f): fit_calibrations.get(id(f), cal) for f in fits}
     for k, fit in enumerate(list(fits)):
-        joint, joint_cal = refit_jointly(ev, car, cal, fit)
+        joint, joint_cal = refit_jointly(ev, car, calibrations[id(fit)], fit,
+                                         plausible=bool(strained))
         ev.car = apply(car, cal.factors)
         if score(joint) > score(fit):
             fits[k] = joint
@@ -415,6 +463,8 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
             verdict = ("Consistent with the model: after calibration no recorded channel "
                        f"stands above the noise by more than a factor {MISMATCH:g} in mean "
                        "square on the held-out data.")
+    if strained:
+        verdict += " " + _strain_text(strained)
     return Diagnosis(
         verdict, mechanism, outcome, locations, parameters, before, after, cal, ranking,
         [t.as_dict() for t in features], [comp.keys[j] for j in mismatching],
@@ -425,4 +475,5 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
          for j, k in enumerate(comp.keys)},
         [{"hypothesis": f.name, "parameters": f.n_parameters,
           "effects": [a.name for a in f.applied],
-          "heldout": [round(float(x), 4) for x in f.heldout]} for f in fits])
+          "heldout": [round(float(x), 4) for x in f.heldout]} for f in fits],
+        strained)

@@ -12,8 +12,16 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.optimize import lsq_linear
 
-from diagnose.calibration import CALIBRATED, ROBUST_SCALE, Calibration, apply, fit_factors
+from diagnose.calibration import (
+    CALIBRATED,
+    ROBUST_SCALE,
+    Calibration,
+    apply,
+    factor_bounds,
+    fit_factors,
+)
 from diagnose.compare import Comparison, Residual, residual, simulated_matrix
 from diagnose.replay import Car, ReplayPath, drive, replay_channels
 from vehicle.effects import EFFECTS, AppliedEffect, Effect
@@ -185,14 +193,41 @@ def _probe_u(effect: Effect, name: str) -> float:
     return (value - neutral) / half
 
 
-def screen(ev: Evaluator, baseline: Residual, cand: Candidate) -> tuple[float, np.ndarray]:
+def calibration_columns(ev: Evaluator, nominal: Car, calibration: Calibration,
+                        baseline: Residual, plausible: bool, step: float = 0.02
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The fitting residual's sensitivity to each calibration factor at ``calibration``
+    (one replay each), with how far each factor may move within its bounds
+    (:func:`diagnose.calibration.factor_bounds`), for :func:`screen` to refit the calibration
+    with the effect."""
+    names = [p.name for p in CALIBRATED]
+    r0 = ev.train_vector(baseline)
+    x0 = np.array([calibration.factors[n] for n in names])
+    lower, upper = factor_bounds(plausible)
+    columns = []
+    for k, _name in enumerate(names):
+        h = step if x0[k] + step <= upper[k] else -step
+        x = x0.copy()
+        x[k] += h
+        car = apply(nominal, dict(zip(names, map(float, x), strict=True)))
+        columns.append((ev.train_vector(ev.residual(car=car)) - r0) / h)
+    return np.stack(columns, axis=1), np.minimum(lower - x0, 0.0), np.maximum(upper - x0, 0.0)
+
+
+def screen(ev: Evaluator, baseline: Residual, cand: Candidate,
+           calibration: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+           ) -> tuple[float, np.ndarray]:
     """Cost reduction on the fitting samples a linearised fit of ``cand`` predicts, and the
     parameters (normalised) it predicts.
 
     One replay per parameter, at the effect's typical value (its ``probe``: an effect that only
     shows near the tyres' limit, as a road's lower grip, would show nothing a small step away
     from neutral), gives the secant Jacobian; the Gauss-Newton step from neutral and the
-    quadratic model give the predicted cost.
+    quadratic model give the predicted cost. With ``calibration`` (from
+    :func:`calibration_columns`) the calibration factors are refitted with the effect, within
+    their bounds, and the reduction is against the calibration refitted alone: an effect the
+    calibration had taken up is then screened for what it explains with the car given back;
+    the predicted calibration steps then follow the parameters in the returned vector.
     """
     r0 = ev.train_vector(baseline)
     columns = []
@@ -210,6 +245,16 @@ def screen(ev: Evaluator, baseline: Residual, cand: Candidate) -> tuple[float, n
                    for j, t in enumerate(cand.templates)]
         columns.append((ev.train_vector(ev.residual(applied)) - r0) / step)
     jac = np.stack(columns, axis=1)
+    if calibration is not None:
+        cal_jac, cal_lower, cal_upper = calibration
+        alone = lsq_linear(cal_jac, -r0, bounds=(cal_lower, cal_upper)).x
+        refitted = r0 + cal_jac @ alone
+        n = jac.shape[1]
+        joint = lsq_linear(np.hstack((jac, cal_jac)), -r0,
+                           bounds=(np.concatenate((-np.ones(n), cal_lower)),
+                                   np.concatenate((np.ones(n), cal_upper)))).x
+        predicted = r0 + np.hstack((jac, cal_jac)) @ joint
+        return float(refitted @ refitted - predicted @ predicted), joint
     delta, *_ = np.linalg.lstsq(jac, -r0, rcond=None)
     delta = np.clip(delta, -1.0, 1.0)
     predicted = r0 + jac @ delta
@@ -275,17 +320,18 @@ def mismatch_spans(comp: Comparison, res: Residual, keys: Sequence[int], *,
 
 
 def refit_jointly(ev: Evaluator, nominal: Car, calibration: Calibration, fit: Fit, *,
-                  max_evaluations: int = 12) -> tuple[Fit, Calibration]:
+                  max_evaluations: int = 12, plausible: bool = False
+                  ) -> tuple[Fit, Calibration]:
     """The calibration factors and the hypothesis' parameters fitted together, from where
-    each was fitted alone; the evaluator's car is left at the new calibration."""
+    each was fitted alone; the evaluator's car is left at the new calibration (its factors
+    within :func:`diagnose.calibration.factor_bounds` of ``plausible``)."""
     names = [p.name for p in CALIBRATED]
     effects = [EFFECTS.get(a.name) for a in fit.applied]
     free = [(i, p.name) for i, e in enumerate(effects) for p in e.parameters]
     n_cal = len(names)
-    lower = np.array([p.lower for p in CALIBRATED] + [p.lower for e in effects
-                                                      for p in e.parameters])
-    upper = np.array([p.upper for p in CALIBRATED] + [p.upper for e in effects
-                                                      for p in e.parameters])
+    cal_lower, cal_upper = factor_bounds(plausible)
+    lower = np.concatenate((cal_lower, [p.lower for e in effects for p in e.parameters]))
+    upper = np.concatenate((cal_upper, [p.upper for e in effects for p in e.parameters]))
     start = np.array([calibration.factors[n] for n in names]
                      + [fit.applied[i].values[nm] for i, nm in free])
     start = np.clip(start, lower, upper)

@@ -137,3 +137,39 @@ def test_a_log_without_steer_is_replayed_on_its_path(car):
     assert d.replay.mode == "path"
     assert d.outcome in ("consistent", "unexplained", "explained")
     assert np.isfinite(d.heldout_error_before)
+
+
+def _wide_track() -> Track:
+    """Speeds from 12 to 30 m/s: enough spread for a force linear in speed to differ from a
+    constant plus a square of the speed."""
+    return Track("wide route", (
+        Section("A", "straight", 220.0, 12.0, 30.0),
+        Section("B", "curve", 200.0, 30.0, 30.0, radius=300.0, direction=1),
+        Section("C", "straight", 200.0, 30.0, 14.0),
+        Section("D", "curve", 110.0, 14.0, 14.0, radius=70.0, direction=-1),
+        Section("E", "straight", 220.0, 14.0, 30.0),
+        Section("F", "straight", 160.0, 30.0, 0.0)), transition_length=20.0)
+
+
+def test_a_resistance_the_calibration_took_up_is_given_back(car):
+    """A rolling resistance rising with speed, f_r (1 + k v) with k = 0.05 s/m (Gillespie's
+    0.01 (1 + V / 160 km/h) is k = 0.0225; 0.05 a worn or soft tyre): over the route's speeds
+    f_r k v is nearly a constant plus a square of the speed, so the free calibration takes it up
+    with the rolling resistance and the drag, further from the file than the file's uncertainty
+    allows (chi-square, 5 degrees of freedom, 1 %). Kept within the file's uncertainty, the
+    resistance shows and is named. (Its size is shared with the rolling-resistance factor
+    where the fitting blocks hold few fast samples; the benchmark measures it.)"""
+    rng = np.random.default_rng(21)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        rec, _ = generate(car, rng, None, noise=0.02, track=_wide_track(), with_vy=False,
+                          concealed=AppliedEffect("rolling_resistance_speed",
+                                                  {"speed_coefficient": 0.05}))
+    d = diagnose(rec, car, effects=["rolling_resistance_speed", "aero_downforce", "road_grade"])
+    assert d.strained and {"drag_area", "rolling_resistance"} & set(d.strained)
+    assert d.mechanism == "rolling_resistance_speed"
+    assert d.heldout_error_after < 0.5 * d.heldout_error_before
+    (value,) = d.parameters.values()
+    assert value["value"] > 0.0
+    # within the file's uncertainty: 2 x 10 % on the drag area
+    assert abs(d.calibration.factors["drag_area"] - 1.0) <= 0.2 + 1e-9
