@@ -19,7 +19,7 @@ from scipy.stats import chi2
 
 from diagnose.calibration import MAX_DELAY, OFFSET_CHANNELS
 from diagnose.channels import WHEELS
-from diagnose.recording import Recording
+from diagnose.recording import Recording, noise_level
 from diagnose.replay import ReplayPath, comparable, recorded_channels
 from vehicle.parameters import VehicleParameters
 
@@ -32,21 +32,6 @@ HOLD_OUT_EVERY = 3
 JUDGING_WINDOW = 0.5
 #: Floor of a series' noise as a share of its RMS (quantisation, the model's own resolution).
 NOISE_FLOOR = 0.003
-
-
-def noise_level(values: np.ndarray) -> float:
-    """White-noise standard deviation of a smooth signal plus noise [its unit].
-
-    The second difference of white noise of variance s^2 has variance 6 s^2, while a signal
-    smooth on the sampling step contributes little; the median absolute deviation keeps
-    manoeuvres out of the estimate.
-    """
-    ok = values[np.isfinite(values)]
-    if ok.size < 10:
-        return float("nan")
-    d2 = np.diff(ok, 2)
-    mad = np.median(np.abs(d2 - np.median(d2)))
-    return float(mad / 0.6745 / np.sqrt(6.0))
 
 
 @dataclass(frozen=True, eq=False)

@@ -190,3 +190,18 @@ def load_netcdf(path: str | Path) -> Recording:
     """Read a recording written in the schema (any subset of channels)."""
     path = Path(path)
     return Recording(read_netcdf(path), source=str(path))
+
+
+def noise_level(values: np.ndarray) -> float:
+    """White-noise standard deviation of a smooth signal plus noise [its unit].
+
+    The second difference of white noise of variance s^2 has variance 6 s^2, while a signal
+    smooth on the sampling step contributes little; the median absolute deviation keeps
+    manoeuvres out of the estimate.
+    """
+    ok = values[np.isfinite(values)]
+    if ok.size < 10:
+        return float("nan")
+    d2 = np.diff(ok, 2)
+    mad = np.median(np.abs(d2 - np.median(d2)))
+    return float(mad / 0.6745 / np.sqrt(6.0))

@@ -220,7 +220,7 @@ def _speed_target(rec: Recording, first: int, last: int, speed: np.ndarray,
     recorded speed smoothed over about ``width`` samples."""
     if not (FUSE_SPEED and rec.has("ax") and rec.has("vx")):
         return _smooth_speed(speed, width)
-    from diagnose.compare import noise_level
+    from diagnose.recording import noise_level
     from diagnose.speed_fusion import fused_speed
 
     t = np.asarray(rec.channel("time"), dtype=float)
