@@ -29,6 +29,7 @@ from diagnose.calibration import (
     Calibration,
     apply,
     calibrate,
+    strain,
 )
 from diagnose.calibration import strained as strained_factors
 from diagnose.features import Term, sparse_terms
@@ -260,8 +261,9 @@ def _verdict_text(fit: Fit, parameters: dict, locations: list[Location], before:
 
 def _strain_text(strained: dict[str, float]) -> str:
     """What the free calibration took up, in words."""
+    departures = strain(strained)
     said = ", ".join(f"{name.replace('_', ' ')} to {factor:.2f} of its file "
-                     f"({abs(factor - 1.0) / UNCERTAINTY[name]:.1f} times the file's "
+                     f"({abs(departures[name]):.1f} times the file's "
                      f"{UNCERTAINTY[name]:.0%} uncertainty)"
                      for name, factor in strained.items())
     return (f"Calibrated freely, the car took {said}: more than a car's file can be wrong by, "
@@ -298,13 +300,15 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
     ev = Evaluator(replay, comp, car)
     strained: dict[str, float] = {}
     if calibrate_first:
-        cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car)
+        def residual_of(c: Car) -> np.ndarray:
+            return ev.train_vector(ev.residual(car=c))
+
+        cal = calibrate(residual_of, car)
         strained = strained_factors(cal.factors)
         if strained:
             # the free fit took up with the car's factors what the model lacks: calibrated
             # again within the file's uncertainty, the missing physics shows in the residual
-            cal = calibrate(lambda c: ev.train_vector(ev.residual(car=c)), car,
-                            plausible=True)
+            cal = calibrate(residual_of, car, plausible=True)
     else:
         cal = Calibration({p.name: 1.0 for p in CALIBRATED},
                           {p.name: 0.0 for p in CALIBRATED}, float("nan"), 0)
@@ -336,7 +340,6 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
         # where the calibration was strained, each effect is screened with it refitted
         columns = (calibration_columns(ev, car, cal, baseline, plausible=True)
                    if strained else None)
-        ev.car = apply(car, cal.factors)
         # every candidate screened by a linearised fit, the most promising fitted in full
         for i, cand in enumerate(cands):
             if progress:
