@@ -70,6 +70,9 @@ PAIR_GAIN = 0.1
 PER_PARAMETER = 0.02
 #: Hypotheses fitted in full after the screening (each of a distinct effect).
 FULL_FITS = 3
+#: A hypothesis is judged on a mismatching series its fit changes by more than this share of
+#: the series' held-out excess energy, whether or not its effect declares the channel.
+MOVES = 0.1
 #: Inputs of an inputs-mode replay, equal by construction, not compared.
 INPUTS = ("steer",)
 
@@ -374,9 +377,13 @@ def diagnose(rec: Recording, car: Car, *, effects: Sequence[str] | None = None,
             progress("hypotheses", len(cands) + FULL_FITS, len(cands) + FULL_FITS)
 
     def judged(fit: Fit) -> list[int]:
-        """The mismatching series a hypothesis' physics acts on (its effects' channels)."""
+        """The mismatching series a hypothesis' physics acts on: its effects' declared
+        channels, and those its fit moves by more than :data:`MOVES` of their excess energy
+        (the couplings no list declares: a carcass that lags in a turn changes the cornering
+        drag the driver's pedal works against)."""
         acts = {c for a in fit.applied for c in EFFECTS.get(a.name).shows_in}
-        return [j for j in mismatching if comp.keys[j].split("[")[0] in acts]
+        moved = np.abs(excess(fit.heldout, floor) - energy0) > MOVES * energy0
+        return [j for j in mismatching if comp.keys[j].split("[")[0] in acts or moved[j]]
 
     def score(fit: Fit) -> float:
         keys = judged(fit)
