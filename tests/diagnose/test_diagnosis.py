@@ -32,11 +32,11 @@ def _track() -> Track:
         Section("F", "straight", 85.0, 20.0, 0.0)), transition_length=20.0)
 
 
-def _record(car, concealed, seed):
+def _record(car, concealed, seed, track: Track | None = None):
     rng = np.random.default_rng(seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return generate(car, rng, None, noise=0.02, track=_track(), with_vy=False,
+        return generate(car, rng, None, noise=0.02, track=track or _track(), with_vy=False,
                         concealed=concealed)
 
 
@@ -159,12 +159,8 @@ def test_a_resistance_the_calibration_took_up_is_given_back(car):
     allows (chi-square, 5 degrees of freedom, 1 %). Kept within the file's uncertainty, the
     resistance shows and is named. (Its size is shared with the rolling-resistance factor
     where the fitting blocks hold few fast samples; the benchmark measures it.)"""
-    rng = np.random.default_rng(21)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        rec, _ = generate(car, rng, None, noise=0.02, track=_wide_track(), with_vy=False,
-                          concealed=AppliedEffect("rolling_resistance_speed",
-                                                  {"speed_coefficient": 0.05}))
+    rec, _ = _record(car, AppliedEffect("rolling_resistance_speed", {"speed_coefficient": 0.05}),
+                     21, track=_wide_track())
     d = diagnose(rec, car, effects=["rolling_resistance_speed", "aero_downforce", "road_grade"])
     assert d.strained and {"drag_area", "rolling_resistance"} & set(d.strained)
     assert d.mechanism == "rolling_resistance_speed"
