@@ -149,6 +149,10 @@ class SteadyResult:
         Whether structure and contact agreed to the tolerance.
     state : TyreState
         State at the end, for continuation.
+    jacobian : numpy.ndarray or None
+        Broyden's estimate of the derivative of the structural residual (plate yaw, ring
+        roll) at the end, to start a neighbouring condition's iteration from; None for a
+        rigid carcass.
     """
 
     fx: float
@@ -164,6 +168,7 @@ class SteadyResult:
     plate_yaw: float
     converged: bool
     state: TyreState
+    jacobian: np.ndarray | None = None
 
 
 def time_step(model: TyreModel, condition: RigCondition,
@@ -254,7 +259,8 @@ def _structure_force(totals: np.ndarray) -> np.ndarray:
 def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState | None = None,
                  rigid: bool = False, dt: float | None = None, passes: float = 1.3,
                  window_pitches: int = 4, tolerance: float = 1e-7,
-                 max_iterations: int = 12) -> SteadyResult:
+                 max_iterations: int = 12, jacobian: np.ndarray | None = None,
+                 repeat_passes: float | None = None) -> SteadyResult:
     """Steady rolling forces, powers and wear rate under a constant condition.
 
     The brush layer is run with the structure frozen at a trial static deflection for
@@ -263,6 +269,15 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
     to its static deflection under those forces; the plate yaw and the ring roll, the structural
     quantities that change what the brushes see, are iterated by Broyden's method to
     ``tolerance`` [rad]. ``converged`` on the result says whether they got there.
+
+    ``repeat_passes`` (default ``passes``) are the transits run for each iterate after the
+    first: the field then already nearly steady for the structure, they need not renew all of
+    it.
+
+    ``jacobian`` starts Broyden's method from a neighbouring condition's final estimate
+    (``SteadyResult.jacobian``) instead of half the plain substitution: along a slip sweep
+    the derivative changes little from point to point, and the iteration then needs about
+    half the brush-layer runs.
     """
     dt = time_step(model, condition) if dt is None else dt
     state = model.new_state() if state is None else state
@@ -270,6 +285,9 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
     footprint = model.footprint(condition.fz, condition.camber)
     transit = (footprint.length.max() + 2 * model.grid.pitch) / rolling
     settle_steps = max(int(math.ceil(passes * transit / dt)), 1)
+    repeat_steps = settle_steps if repeat_passes is None else max(
+        int(math.ceil(repeat_passes * transit / dt)), 1)
+    settle = [settle_steps]
     pitch_steps = patch_pitch_steps(model, condition, dt)
     window_steps = max(int(round(window_pitches * pitch_steps)), 1)
     spin = condition.spin(model.rolling_radius(condition.fz))
@@ -280,7 +298,8 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
         state.velocity[:] = 0.0
         state.acceleration[:] = 0.0
         tilt = 0.0 if rigid else float(displacement[RING_CAMBER])
-        _advance(model, condition, state, settle_steps, dt, True, tilt)
+        _advance(model, condition, state, settle[0], dt, True, tilt)
+        settle[0] = repeat_steps
         totals, _ = _advance(model, condition, state, window_steps, dt, True, tilt)
         mean = totals.mean(axis=0)
         return mean, structure.static_deflection(_structure_force(mean))
@@ -294,7 +313,8 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
         keys = [PLATE_YAW, RING_CAMBER]
         x = displacement[keys].copy()
         residual = target[keys] - x
-        jacobian = -2.0 * np.eye(2)  # first step: half the plain substitution
+        # first step: half the plain substitution, or where a neighbour's iteration ended
+        jacobian = -2.0 * np.eye(2) if jacobian is None else np.array(jacobian, dtype=float)
         converged = False
         for _ in range(max_iterations):
             if np.max(np.abs(residual)) < tolerance:
@@ -325,7 +345,8 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
         sliding_fraction=float(mean[TOTAL_SLIDING] / contact),
         plate_yaw=float(state.displacement[PLATE_YAW]),
         converged=converged,
-        state=state)
+        state=state,
+        jacobian=None if rigid else jacobian)
 
 
 def relaxation_length(time: np.ndarray, response: np.ndarray, final: float,

@@ -78,16 +78,71 @@ def _mirror_index(values: np.ndarray) -> np.ndarray:
     return np.array([int(np.argmin(np.abs(values + v))) for v in values])
 
 
+#: Patch transits the brush layer runs again for each structural iterate after a point's
+#: first (which runs the full ``passes`` of :func:`parrt.rig.steady_state`, the field coming
+#: from a neighbouring condition). The brushes behind the 70 % renewed remember the previous
+#: iterate, whose structure differs from this one's by the iteration's last step, within
+#: the tolerance at convergence: the table moves by the tolerance's own size (about 2 N of
+#: 4500 N), at half the cost.
+REPEAT_PASSES = 0.7
+
+
+def continuation_order(values: np.ndarray) -> list[tuple[int, int, int]]:
+    """Indices of a sweep over ``values`` in the order a continuation visits them.
+
+    From the value nearest zero outward on each side, each index with its *parent* (the
+    neighbour nearer zero on its side, whose steady state it starts from) and *grandparent*
+    (the parent's parent, for a linear predictor); -1 where there is none.
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        The swept values (slip ratios [-] or slip angles [rad]), in any order.
+
+    Returns
+    -------
+    list of (int, int, int)
+        ``(index, parent, grandparent)`` in visiting order.
+    """
+    order = np.argsort(values, kind="stable")
+    centre = int(np.argmin(np.abs(values[order])))
+    visits = [(int(order[centre]), -1, -1)]
+    for side in (1, -1):
+        parent, grandparent = int(order[centre]), -1
+        position = centre + side
+        while 0 <= position < order.size:
+            index = int(order[position])
+            visits.append((index, parent, grandparent))
+            parent, grandparent = index, parent
+            position += side
+    return visits
+
+
+def _predicted(parent: tuple, grandparent: tuple | None, value: float):
+    """A copy of the parent's state, its structure extrapolated linearly in the swept value
+    through the grandparent's."""
+    start = parent[1].copy()
+    if grandparent is not None and parent[0] != grandparent[0]:
+        slope = (parent[1].displacement - grandparent[1].displacement) / (parent[0]
+                                                                          - grandparent[0])
+        start.displacement[:] = parent[1].displacement + slope * (value - parent[0])
+    return start
+
+
 def characterise_camber(tyre: TyreParameters, grid: TableGrid, fz: float, camber: float,
                         worn_depth: np.ndarray | None = None, mirror: bool = True
                         ) -> np.ndarray:
     """Steady forces at one load and one camber over the slip grid.
 
-    Each slip-ratio row continues from the steady state of the previous row at the smallest
-    slip angle, and each slip angle from its neighbour nearer zero. With ``mirror`` (a tyre
-    symmetric across its tread) the camber must be non-negative and at zero camber only the
-    non-negative slip angles are simulated (the others are NaN, filled by mirror symmetry in
-    :func:`characterise`).
+    A continuation (:func:`continuation_order`): the slip-ratio rows from the one nearest zero
+    outward, each row's first point (the slip angle nearest zero) starting from the previous
+    row's, and along a row the slip angles from the one nearest zero outward on each side,
+    each from its neighbour nearer zero. A point starts from that neighbour's brush field, its
+    structure extrapolated linearly through the neighbour's neighbour, and its structural
+    iteration from the neighbour's final Jacobian (:func:`parrt.rig.steady_state`). With
+    ``mirror`` (a tyre symmetric across its tread) the camber must be non-negative and at
+    zero camber only the non-negative slip angles are simulated (the others are NaN, filled
+    by mirror symmetry in :func:`characterise`).
 
     Returns
     -------
@@ -103,23 +158,34 @@ def characterise_camber(tyre: TyreParameters, grid: TableGrid, fz: float, camber
     kappas = np.array(grid.slip_ratio)
     alphas = np.radians(grid.slip_angle_deg)
     forces = np.full((kappas.size, alphas.size, 3), np.nan)
-    row_state = None
-    for k, kappa in enumerate(kappas):
-        state = None if row_state is None else row_state.copy()
-        for a in np.argsort(np.abs(alphas), kind="stable"):
+    # per slip-ratio row, its first point: (slip ratio, state, Jacobian)
+    row_starts: dict[int, tuple] = {}
+    for k, k_parent, k_grandparent in continuation_order(kappas):
+        points: dict[int, tuple] = {}  # along the row: (slip angle, state, Jacobian)
+        for a, a_parent, a_grandparent in continuation_order(alphas):
             alpha = alphas[a]
             if mirror and camber == 0.0 and alpha < 0.0:
                 continue
-            condition = RigCondition(grid.speed, float(alpha), float(kappa), float(camber), fz)
-            dt = time_step(model, condition)
-            result = steady_state(model, condition, state=state, dt=dt, tolerance=2e-5)
+            if a_parent >= 0:
+                parent = points[a_parent]
+                state = _predicted(parent, points.get(a_grandparent), float(alpha))
+            elif k_parent >= 0:
+                parent = row_starts[k_parent]
+                state = _predicted(parent, row_starts.get(k_grandparent), float(kappas[k]))
+            else:
+                parent, state = (None, None, None), None
+            condition = RigCondition(grid.speed, float(alpha), float(kappas[k]), float(camber),
+                                     fz)
+            result = steady_state(model, condition, state=state,
+                                  dt=time_step(model, condition), tolerance=2e-5,
+                                  jacobian=parent[2], repeat_passes=REPEAT_PASSES)
             if not result.converged:
                 raise FloatingPointError(
                     f"steady state did not converge at {condition}: the structure and the "
                     "contact disagree; check the structural stiffnesses")
-            state = result.state
-            if abs(alpha) == np.min(np.abs(alphas)):
-                row_state = state.copy()
+            points[a] = (float(alpha), result.state, result.jacobian)
+            if a_parent < 0:
+                row_starts[k] = (float(kappas[k]), result.state.copy(), result.jacobian)
             forces[k, a] = (result.fx, result.fy, result.mz)
     return forces
 
@@ -179,7 +245,8 @@ def _run_job(tyre: TyreParameters, grid: TableGrid, worn_depth: np.ndarray | Non
 
 def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers: int = 1,
                  progress: Callable[[int, int], None] | None = None,
-                 worn_depth: np.ndarray | None = None) -> xr.Dataset:
+                 worn_depth: np.ndarray | None = None,
+                 steady_forces: np.ndarray | None = None) -> xr.Dataset:
     """Characterise a tyre over a grid into a TyreTable Dataset.
 
     Uses the mirror symmetry ``F(alpha, kappa, -gamma) = M F(-alpha, kappa, gamma)`` (Fx kept,
@@ -200,6 +267,9 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
         Called with (pieces done, pieces total).
     worn_depth
         Mean worn depth per lateral row [m] (:class:`parrt.model.TyreModel`); default new.
+    steady_forces
+        Fx, Fy, Mz ``(slip_ratio, slip_angle, fz, camber, 3)`` [N, N, N m] of a tyre with the
+        same :func:`steady_digest` on this grid: only the relaxation lengths are run.
     """
     from parrt.datasets import tyre_table_dataset
     from parrt.processes import worker_pool
@@ -207,6 +277,8 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
     grid = TableGrid() if grid is None else grid
     mirror = mirror_symmetric(worn_depth)
     jobs = characterisation_jobs(grid, mirror)
+    if steady_forces is not None:
+        jobs = [job for job in jobs if job[0] == "relaxation"]
     results: list = [None] * len(jobs)
     if workers > 1 and len(jobs) > 1:
         with worker_pool(min(workers, len(jobs))) as pool:
@@ -223,7 +295,13 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
                 progress(index + 1, len(jobs))
     alphas = np.radians(grid.slip_angle_deg)
     cambers = np.radians(grid.camber_deg)
-    forces = np.full((len(grid.slip_ratio), alphas.size, len(grid.fz), cambers.size, 3), np.nan)
+    shape = (len(grid.slip_ratio), alphas.size, len(grid.fz), cambers.size, 3)
+    forces = np.full(shape, np.nan)
+    if steady_forces is not None:
+        if np.shape(steady_forces) != shape:
+            raise ValueError(f"steady_forces of shape {np.shape(steady_forces)}, the grid's is "
+                             f"{shape}")
+        forces[...] = steady_forces
     lateral = np.zeros(len(grid.fz))
     longitudinal = np.zeros(len(grid.fz))
     for (kind, f, c), result in zip(jobs, results, strict=True):
@@ -233,7 +311,7 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
             lateral[f], longitudinal[f] = result
     alpha_mirror = _mirror_index(alphas)
     camber_mirror = _mirror_index(cambers)
-    for c, camber in enumerate(cambers if mirror else ()):
+    for c, camber in enumerate(cambers if mirror and steady_forces is None else ()):
         for a, alpha in enumerate(alphas):
             if camber < 0.0 or (camber == 0.0 and alpha < 0.0):
                 source = forces[:, alpha_mirror[a], :, camber_mirror[c]]
@@ -249,9 +327,39 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
 #: every change of the model or its numerics that moves the table (2: camber reduction factor;
 #: 3: the brush spring at mid-step, two steps per pitch; 4: a sliding tip's inertia by the
 #: trapezoidal rule; 5: the ring's gyroscopic coupling with the sign of dL/dt = M, which moves
-#: the relaxation lengths),
+#: the relaxation lengths; 6: the force sweep a continuation with warm-started structural
+#: iterations, which moves the table within the iteration's tolerance),
 #: so that no cached table of an older model is reused.
-TABLE_REVISION = 5
+TABLE_REVISION = 6
+
+
+#: Parameters the rig's steady forces do not depend on: :func:`parrt.rig.steady_state` holds
+#: the ring and plate still at their static deflection, which only the stiffnesses set, so
+#: the structure's dampers and its masses and inertias do no work there and exert no force
+#: (the brushes' own mass and damping, from the compound, stay). Tyres that differ only in
+#: these share their steady forces; their relaxation lengths (step responses) are their own.
+STEADY_INDEPENDENT: tuple[str, ...] = (
+    "R_sy", "R_sx", "R_sc", "R_st", "R_rz", "R_rx", "R_rc", "R_rt", "R_sz", "R_sw",
+    "ring_mass", "ring_spin_inertia", "ring_tilt_inertia", "plate_mass", "plate_yaw_inertia",
+)
+
+
+def steady_digest(tyre: TyreParameters) -> str:
+    """Hash of what the rig's steady forces depend on: every value but the name and
+    :data:`STEADY_INDEPENDENT`.
+
+    Parameters
+    ----------
+    tyre : TyreParameters
+        The tyre.
+    """
+    data = tyre.to_dict()
+    data.pop("name")
+    for values in data.values():
+        for name in STEADY_INDEPENDENT:
+            values.pop(name, None)
+    text = json.dumps(data, sort_keys=True, default=float)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def cache_directory() -> Path:
@@ -270,6 +378,25 @@ def cached_table_path(tyre: TyreParameters, grid: TableGrid,
         worn = "_wornfull" + hashlib.sha256(rounded.tobytes()).hexdigest()[:12]
     return cache_directory() / (f"tyre_table_{tyre.digest()}_{grid.digest()}{worn}_"
                                 f"{__version__}_r{TABLE_REVISION}.nc")
+
+
+def cached_forces_path(tyre: TyreParameters, grid: TableGrid,
+                       worn_depth: np.ndarray | None = None) -> Path:
+    """Where the steady forces of every tyre with the :func:`steady_digest` of ``tyre`` (worn
+    by ``worn_depth`` per row [m]) on ``grid`` are cached.
+
+    Parameters
+    ----------
+    tyre : TyreParameters
+        The tyre.
+    grid : TableGrid
+        The operating points.
+    worn_depth : numpy.ndarray, optional
+        Mean worn depth per lateral row [m], rounded as :func:`cached_table` rounds it.
+    """
+    table = cached_table_path(tyre, grid, worn_depth).name
+    return cache_directory() / table.replace(f"tyre_table_{tyre.digest()}",
+                                             f"tyre_forces_{steady_digest(tyre)}", 1)
 
 
 def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers: int = 1,
@@ -294,11 +421,28 @@ def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
         # does not depend on which nearby profile was cached first)
         worn_depth = np.round(np.asarray(worn_depth, dtype=float), 7)
     path = cached_table_path(tyre, grid, worn_depth)
+    forces_path = cached_forces_path(tyre, grid, worn_depth)
+    steady = None
     if use_cache:
         table = read_verified(path)
         if table is not None:
             return table, True
-    table = characterise(tyre, grid, workers=workers, progress=progress, worn_depth=worn_depth)
+        shared = read_verified(forces_path)
+        if shared is not None:
+            steady = shared["forces"].values
+    table = characterise(tyre, grid, workers=workers, progress=progress, worn_depth=worn_depth,
+                         steady_forces=steady)
     if use_cache:
+        if steady is None:
+            write_atomic(_forces_dataset(table), forces_path)
         write_atomic(table, path)
     return table, False
+
+
+def _forces_dataset(table: xr.Dataset) -> xr.Dataset:
+    """The steady forces of a table, stacked as :func:`characterise` takes them."""
+    import xarray as xr
+
+    stacked = np.stack([table[name].values for name in ("Fx", "Fy", "Mz")], axis=-1)
+    return xr.Dataset({"forces": (("slip_ratio", "slip_angle", "fz", "camber", "force"),
+                                  stacked, {"long_name": "steady Fx [N], Fy [N], Mz [N m]"})})

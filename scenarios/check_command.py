@@ -20,6 +20,9 @@ from toolbox.inputs import load_yaml
 #: Core-seconds of one test-rig characterisation of a new tyre at the reference grid (5 mm x
 #: 20 rows): 39 s on one worker (benchmarks/chain_cost.py, the sweep case).
 RIG_CORE_SECONDS = 40.0
+#: Share of a characterisation its step responses take (the relaxation lengths, all that
+#: runs for a tyre whose steady forces are cached): 0.6 of ~40 core-seconds.
+RELAXATION_SHARE = 0.02
 #: Real-time factor of the 14-DOF car on table tyres, one core (benchmarks/vehicle_ideal_track.py).
 VEHICLE_REAL_TIME_FACTOR = 150.0
 #: Real-time factor of one brush tyre at the reference grid at 3 deg, one core
@@ -45,7 +48,7 @@ def _kind(data: Any) -> str:
 def _table_plan(tyre_file: Path, workers: int) -> tuple[str, float]:
     from parrt.grid import build_grid
     from parrt.parameters import load_tyre
-    from parrt.testrig import TableGrid, cache_directory, cached_table_path
+    from parrt.testrig import TableGrid, cache_directory, cached_forces_path, cached_table_path
 
     tyre = load_tyre(tyre_file)
     path = cached_table_path(tyre, TableGrid())
@@ -53,6 +56,10 @@ def _table_plan(tyre_file: Path, workers: int) -> tuple[str, float]:
         return f"tyre table of {tyre.name}: cached ({path})", 0.0
     grid = build_grid(tyre)
     seconds = RIG_CORE_SECONDS * grid.area.size / _REFERENCE_BRUSHES / max(1, min(workers, 2))
+    if cached_forces_path(tyre, TableGrid()).is_file():
+        return (f"tyre table of {tyre.name}: steady forces cached (a tyre differing only in "
+                "structural damping or inertia), relaxation lengths to run"), \
+            RELAXATION_SHARE * seconds
     return (f"tyre table of {tyre.name}: to characterise on the test rig "
             f"(cache {cache_directory()})"), seconds
 

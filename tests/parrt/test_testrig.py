@@ -157,3 +157,58 @@ def test_a_tyre_worn_on_one_shoulder_is_characterised_on_both_sides(reference_ty
     # the tyre at -2 deg is the mirror image at +2 deg, not the tyre itself at +2 deg
     assert abs(fy[0] + mirror_image) < 2e-3 * abs(fy[0])
     assert abs(fy[0] + fy[2]) > 0.01 * abs(fy[0])
+
+
+def _damped_and_heavier(tyre):
+    """The tyre with every structural damper and every ring and plate mass and inertia 25 %
+    up."""
+    from parrt.testrig import STEADY_INDEPENDENT
+
+    return tyre.replace(**{name: 1.25 * tyre[name] for name in STEADY_INDEPENDENT})
+
+
+def test_steady_forces_do_not_depend_on_structural_damping_or_inertia(reference_tyre):
+    """At steady rolling the ring and plate are at rest at their static deflection, K x = F:
+    their dampers (forces R x_dot) and masses (m x_ddot) exert nothing there, so a tyre with
+    all of them 25 % up rolls with the same forces, to the bit."""
+    from parrt.model import TyreModel
+    from parrt.rig import RigCondition, steady_state
+    tyre = reference_tyre.replace(circumferential_pitch=0.01, lateral_rows=6)
+    other = _damped_and_heavier(tyre)
+    condition = RigCondition(20.0, np.radians(2.0), 0.02, np.radians(2.0), 4500.0)
+    base = steady_state(TyreModel(tyre), condition, tolerance=2e-5)
+    changed = steady_state(TyreModel(other), condition, tolerance=2e-5)
+    assert base.converged and changed.converged
+    assert (base.fx, base.fy, base.mz) == (changed.fx, changed.fy, changed.mz)
+    assert base.plate_yaw == changed.plate_yaw
+
+
+def test_tyres_differing_only_in_damping_share_the_steady_forces(reference_tyre, tmp_path,
+                                                                 monkeypatch):
+    """The second tyre's table runs only its step responses (the force sweep is read from
+    the first's entry) and is the table a full characterisation of it gives; a stiffness
+    change shares nothing."""
+    import parrt.testrig as testrig
+
+    monkeypatch.setenv("PARRT_CACHE_DIR", str(tmp_path))
+    tyre = reference_tyre.replace(circumferential_pitch=0.01, lateral_rows=6)
+    tiny = TableGrid(slip_ratio=(0.0, 0.03), slip_angle_deg=(-2.0, 0.0, 2.0), fz=(4500.0,),
+                     camber_deg=(0.0,))
+    first, _ = cached_table(tyre, tiny)
+    other = _damped_and_heavier(tyre)
+    stiffer = tyre.replace(K_sy=1.25 * tyre["K_sy"])
+    assert testrig.steady_digest(other) == testrig.steady_digest(tyre)
+    assert testrig.steady_digest(stiffer) != testrig.steady_digest(tyre)
+    assert testrig.cached_forces_path(stiffer, tiny) != testrig.cached_forces_path(tyre, tiny)
+    full = testrig.characterise(other, tiny)
+
+    def no_sweep(*args, **kwargs):
+        raise AssertionError("the steady force sweep ran again")
+
+    monkeypatch.setattr(testrig, "characterise_camber", no_sweep)
+    shared, from_cache = cached_table(other, tiny)
+    assert not from_cache
+    for name in ("Fx", "Fy", "Mz", "relaxation_length_lateral",
+                 "relaxation_length_longitudinal"):
+        np.testing.assert_array_equal(shared[name].values, full[name].values, err_msg=name)
+    np.testing.assert_array_equal(shared["Fy"].values, first["Fy"].values)
