@@ -311,13 +311,10 @@ class Foundation(FootprintModel):
     )
 
     @staticmethod
-    def _total(tyre: TyreParameters, modulus: float, approach: float, y_centres: np.ndarray,
-               y_widths: np.ndarray, tilt: float, worn_rows: np.ndarray | None) -> float:
-        v = tyre.values
-        beta = (modulus * v["tread_width"] / (4.0 * v["EJ"])) ** 0.25
-        rows = approach - crown_gap(np.zeros(1), y_centres, v["unloaded_radius"],
-                                    v["crown_radius"], tilt, worn_rows)[0]
-        _, _, load = belt_row_loads(rows, v["unloaded_radius"], modulus, beta)
+    def _total(radius: float, modulus: float, beta: float, approach: float, gap: np.ndarray,
+               y_widths: np.ndarray) -> float:
+        # the rows' crown gap is the same for every trial approach: computed once per solve
+        _, _, load = belt_row_loads(approach - gap, radius, modulus, beta)
         return float(np.sum(load * y_widths))
 
     @staticmethod
@@ -349,16 +346,15 @@ class Foundation(FootprintModel):
         gap = crown_gap(np.zeros(1), y_centres, radius, v["crown_radius"], tilt, worn_rows)[0]
         low = float(np.min(gap))
         high = low + 1e-3
-        while Foundation._total(tyre, modulus, high, y_centres, y_widths, tilt,
-                                worn_rows) < fz:
+        while Foundation._total(radius, modulus, beta, high, gap, y_widths) < fz:
             high = low + 2.0 * (high - low)
             if high - low > 0.5 * radius:
                 raise InputError(f"the footprint cannot carry Fz = {fz:g} N",
                                  key="footprint", expected="a load the crown can carry")
         from scipy.optimize import brentq
 
-        approach = brentq(lambda a: Foundation._total(tyre, modulus, a, y_centres, y_widths,
-                                                      tilt, worn_rows) - fz,
+        approach = brentq(lambda a: Foundation._total(radius, modulus, beta, a, gap,
+                                                      y_widths) - fz,
                           low, high, xtol=1e-13)
         rows = approach - gap
         half, edge_load, _ = belt_row_loads(rows, radius, modulus, beta)

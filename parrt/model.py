@@ -8,6 +8,7 @@ The tyre's advance over a step is :mod:`parrt.stepper`; orchestration lives in
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,6 +22,9 @@ from parrt.parameters import TyreParameters
 from parrt.ring import Structure, build_structure, scaled_elements, vertical_stiffness
 from parrt.wear import WEAR_LAWS
 from toolbox.inputs import InputError
+
+#: Footprints a model keeps, the least recently used dropped (26 kB each at the reference grid)
+FOOTPRINT_CACHE = 512
 
 
 @dataclass
@@ -143,7 +147,7 @@ class TyreModel:
         FOOTPRINT_MODELS.get(tyre.footprint.name)
         # every tyre step asks for the rolling radius: the stiffness behind it is kept
         self._vertical_stiffness = vertical_stiffness(tyre)
-        self._footprints: dict[tuple[float, float, bytes], Footprint] = {}
+        self._footprints: OrderedDict[tuple[float, float, bytes], Footprint] = OrderedDict()
         self._factor_key: Footprint | None = None
         self._stepping: dict[tuple[float, float, float], tuple] = {}
         self._factor = np.zeros((0, 0))
@@ -209,9 +213,12 @@ class TyreModel:
         worn_rows = self.worn_depth if worn_rows is None else worn_rows
         key = (float(fz), float(tilt),
                b"" if worn_rows is None else np.asarray(worn_rows, dtype=float).tobytes())
-        if key not in self._footprints:
-            if len(self._footprints) > 256:
-                self._footprints.clear()
+        if key in self._footprints:
+            self._footprints.move_to_end(key)
+        else:
+            if len(self._footprints) >= FOOTPRINT_CACHE:
+                # the least recently used: a lap returns to the loads and tilts it just left
+                self._footprints.popitem(last=False)
             self._footprints[key] = solve_footprint(
                 self.tyre, self.grid.y_centres, self.grid.y_widths, fz,
                 self.footprint_tilt(fz, tilt), worn_rows)

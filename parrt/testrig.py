@@ -233,6 +233,18 @@ def mirror_symmetric(worn_depth: np.ndarray | None) -> bool:
                                                   atol=1e-9))
 
 
+def _compile_rig(tyre: TyreParameters) -> None:
+    """One steady state of ``tyre`` on a coarse grid: compiles the kernels a
+    characterisation runs (the same argument types at any grid)."""
+    from parrt.model import TyreModel
+    from parrt.rig import RigCondition, steady_state
+
+    coarse = tyre.replace(circumferential_pitch=0.02, lateral_rows=4)
+    steady_state(TyreModel(coarse), RigCondition(10.0, 0.01, 0.0, 0.0,
+                                                 float(tyre["reference_load"])),
+                 passes=0.2, window_pitches=1, max_iterations=1)
+
+
 def _run_job(tyre: TyreParameters, grid: TableGrid, worn_depth: np.ndarray | None,
              mirror: bool, job: tuple[str, int, int]):
     kind, f, c = job
@@ -280,8 +292,13 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
     if steady_forces is not None:
         jobs = [job for job in jobs if job[0] == "relaxation"]
     results: list = [None] * len(jobs)
+    if progress:
+        progress(0, len(jobs))  # the stage starts now, not when its first piece is done
     if workers > 1 and len(jobs) > 1:
         with worker_pool(min(workers, len(jobs))) as pool:
+            # one worker compiles the rig's kernels (or loads them from numba's cache) before
+            # the others start: on a fresh cache they would all compile the same code at once
+            pool.submit(_compile_rig, tyre).result()
             futures = {pool.submit(_run_job, tyre, grid, worn_depth, mirror, job): index
                        for index, job in enumerate(jobs)}
             for done, future in enumerate(as_completed(futures), start=1):

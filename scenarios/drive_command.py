@@ -18,14 +18,17 @@ Scenario keys (paths relative to the scenario file)::
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import io
 import json
 import os
+import threading
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+import numpy as np
 import typer
 
 from scenarios.cli import app
@@ -33,6 +36,11 @@ from scenarios.progress import WORKERS_HELP, StageProgress, default_workers
 from scenarios.schema import DriveInputs, DriveScenario
 from toolbox.files import check_output_directory
 from toolbox.inputs import InputError, check_keys, key_line, load_yaml, mapping_line, read_text
+
+if TYPE_CHECKING:
+    import xarray as xr
+
+    from parrt.parameters import TyreParameters
 
 SCENARIO_KEYS = ("name", "description", "vehicle", "track", "tyre", "tyre_table", "driver",
                  "simulation")
@@ -156,17 +164,73 @@ def build_drive_scenario(read: DriveInputs, *, workers: int = 1,
             table = handle.load()
     else:
         from parrt.parameters import load_tyre
-        from parrt.testrig import cached_table
+        from parrt.testrig import TableGrid, cached_table, cached_table_path
 
         points = None if progress is None else (
             lambda done, total: progress("characterisation", done, total))
-        table, _ = cached_table(load_tyre(read.tyre_file), workers=workers, progress=points)
+        tyre = load_tyre(read.tyre_file)
+        compiling = None
+        if workers > 1 and not cached_table_path(tyre, TableGrid()).is_file():
+            # the rig's workers leave this process waiting: the car's kernels compile (or
+            # load from numba's cache) meanwhile, not after the table
+            compiling = threading.Thread(target=_compile_car, args=(read, tyre),
+                                         name="parrt-compile-car", daemon=True)
+            compiling.start()
+        table, _ = cached_table(tyre, workers=workers, progress=points)
+        if compiling is not None:
+            compiling.join()
         table_tyre = TableTyre.from_dataset(table, source=f"{read.tyre_file} (test rig, cached)")
     text = scenario_text(read.data)
     return DriveScenario(name=read.name, vehicle=read.vehicle, track=read.track,
                          driver=read.driver, settings=read.settings, tyre_file=read.tyre_file,
                          table_tyre=table_tyre, table=table, text=text,
                          hash=hashlib.sha256(text.encode()).hexdigest()[:16])
+
+
+def stand_in_table(tyre: TyreParameters) -> xr.Dataset:
+    """A tyre table of the test rig's grid with made-up smooth curves: a saturating
+    ``-mu Fz tanh(C alpha / (mu Fz))`` (and the like in slip ratio, with a trail of 3 cm),
+    ``C`` 15 Fz per radian, ``mu`` 1.
+
+    Only for running the car's code before the tyre's own table exists (:func:`_compile_car`);
+    it is no tyre's characterisation.
+
+    Parameters
+    ----------
+    tyre : TyreParameters
+        The tyre whose table it stands in for (its name and values go into the attributes).
+    """
+    from parrt.datasets import tyre_table_dataset
+    from parrt.testrig import TableGrid
+
+    grid = TableGrid()
+    kappa, alpha, fz, camber = np.meshgrid(np.array(grid.slip_ratio),
+                                           np.radians(grid.slip_angle_deg),
+                                           np.array(grid.fz), np.radians(grid.camber_deg),
+                                           indexing="ij")
+    stiffness = 15.0 * fz
+    fx = fz * np.tanh(stiffness * kappa / fz)
+    fy = -fz * np.tanh(stiffness * (alpha + 0.1 * camber) / fz)
+    lengths = np.full(len(grid.fz), 0.4)
+    return tyre_table_dataset(tyre, np.array(grid.slip_ratio), np.radians(grid.slip_angle_deg),
+                              np.array(grid.fz), np.radians(grid.camber_deg), fx, fy,
+                              -0.03 * fy, lengths, lengths, grid.speed)
+
+
+def _compile_car(read: DriveInputs, tyre: TyreParameters) -> None:
+    """Drive the scenario's car over its track on :func:`stand_in_table`, so that the car's
+    numba kernels are compiled (or loaded from the cache) while the rig characterises the
+    tyre. What it computes is dropped; so is any error it meets (the run on the real table
+    reports its own): its one purpose is the compilation."""
+    from vehicle.tyre import TableTyre
+
+    table = stand_in_table(tyre)
+    drive = DriveScenario(name=read.name, vehicle=read.vehicle, track=read.track,
+                          driver=read.driver, settings=read.settings, tyre_file=read.tyre_file,
+                          table_tyre=TableTyre.from_dataset(table, source="stand-in"),
+                          table=table, text="", hash="")
+    with contextlib.suppress(Exception):  # see the docstring
+        run_drive(drive, quiet=True)
 
 
 def run_drive(drive: DriveScenario, *, strict: bool = False,

@@ -241,8 +241,11 @@ def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, o
         whole step [m], and how far behind [m] and before [m] its row's trailing edge a brush
         is in the band.
     """
+    # ``part + 0``: an int, not the caller's literal 0, 1 or 2, so that the brush update is
+    # compiled once for the three parts (each literal compiled all of it anew: 10-14 s of a
+    # cold start each), the part a branch at run time
     advance_rows(0, 1, state, window, footprint, edge_band, brushes, motion, dt, laws, old, work,
-                 part, band, False, totals)
+                 part + 0, band, False, totals)
 
 
 @njit(cache=True, error_model="numpy")

@@ -57,8 +57,9 @@ def layer_rows(group, n_groups, state, window, footprint, edge_band, brushes, mo
     band : tuple
         As of :func:`~parrt.kernels.brush.layer_step`.
     """
+    # ``part + 0``: one compilation for the three parts (see layer_step)
     advance_rows(group, n_groups, state, window, footprint, edge_band, brushes, motion, dt,
-                 laws, old, pool, part, band, True, np.empty(0))
+                 laws, old, pool, part + 0, band, True, np.empty(0))
 
 
 @njit(cache=True, error_model="numpy")
