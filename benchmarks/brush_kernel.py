@@ -24,6 +24,7 @@ import math
 import os
 import statistics
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -33,10 +34,15 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+import numpy as np  # noqa: E402
+from numba import njit  # noqa: E402
+
 from parrt.kernels import TOTAL_CONTACT  # noqa: E402
+from parrt.kernels.sync import barrier  # noqa: E402
 from parrt.model import TyreModel  # noqa: E402
 from parrt.parameters import load_tyre  # noqa: E402
 from parrt.rig import RigCondition, simulate, steady_state, time_step  # noqa: E402
+from parrt.stepper import run_threads  # noqa: E402
 from tests.reference.loop_numpy import advance_tyre as numpy_advance  # noqa: E402
 
 
@@ -51,6 +57,31 @@ def measure(model, condition, duration, kernel=None, threads=1, cpu=None):
         cpu.append((time.process_time() - began_cpu) / wall)
     updates = float(run.totals[:, TOTAL_CONTACT].sum())
     return run, wall, updates
+
+
+def _rank_path_one_thread(*arguments) -> None:
+    run_threads(arguments, 1)
+
+
+@njit(nogil=True)
+def _barriers(sync, n_threads, rounds):
+    for _ in range(rounds):
+        barrier(sync, n_threads)
+
+
+def _barrier_round_trip(n_threads: int, rounds: int = 100_000) -> float:
+    """Wall time of one :func:`parrt.kernels.sync.barrier` of ``n_threads`` threads [us]."""
+    sync = np.zeros(2, dtype=np.int64)
+    _barriers(sync, 1, 10)
+    sync[:] = 0
+    threads = [threading.Thread(target=_barriers, args=(sync, n_threads, rounds))
+               for _ in range(n_threads)]
+    began = time.perf_counter()
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    return (time.perf_counter() - began) / rounds * 1e6
 
 
 def main() -> None:
@@ -85,6 +116,12 @@ def main() -> None:
     rtf = args.simulated / wall
     rtf_all = args.simulated / statistics.median(walls[args.threads])
     efficiency = rtf_all / (rtf * args.threads)
+    # where a threaded run loses against one thread: the threads' own path on one thread
+    # (records and their ordered sum, no second thread) and the barrier alone
+    rank_walls = [measure(model, condition, args.simulated, kernel=_rank_path_one_thread)[1]
+                  for _ in range(args.repeats)]
+    rtf_rank = args.simulated / statistics.median(rank_walls)
+    barrier_us = _barrier_round_trip(args.threads)
     twin_run, twin_wall, twin_updates = measure(model, condition, args.numpy_steps * dt,
                                                 kernel=numpy_advance)
     numpy_rate = twin_updates / twin_wall
@@ -102,6 +139,8 @@ def main() -> None:
               + ", ".join(f"{args.simulated / t:.3f}" for t in times)
               + f" (median {args.simulated / statistics.median(times):.3f}); cores received "
               + ", ".join(f"{c:.2f}" for c in cores[threads]))
+    print(f"the threads' path on one thread: real-time factor {rtf_rank:.3f}; a barrier of "
+          f"{args.threads} threads: {barrier_us:.2f} us")
     load_after = os.getloadavg()
     print(f"load average (1, 5, 15 min): before {' '.join(f'{x:.2f}' for x in load_before)}, "
           f"after {' '.join(f'{x:.2f}' for x in load_after)}; {os.cpu_count()} cores; "
@@ -110,7 +149,8 @@ def main() -> None:
           f"ns_per_brush_step={1e9 / numba_rate:.0f} "
           f"speedup_vs_numpy={numba_rate / numpy_rate:.1f} "
           f"rtf_one_tyre_all_cores={rtf_all:.3f} parallel_efficiency={efficiency:.2f} "
-          f"threads={args.threads} cores_received_all={statistics.median(cores[args.threads]):.2f}")
+          f"threads={args.threads} cores_received_all={statistics.median(cores[args.threads]):.2f} "
+          f"rtf_rank_path_one_thread={rtf_rank:.3f} barrier_us={barrier_us:.2f}")
 
 
 if __name__ == "__main__":

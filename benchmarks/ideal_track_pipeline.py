@@ -13,7 +13,7 @@ Run:
 
     python benchmarks/ideal_track_pipeline.py [--duration 30] [--grid reference|coarse|P,R]
                                               [--track TRACK.yaml] [--table TABLE.nc]
-                                              [--chunk 0.002]
+                                              [--chunk 0.002] [--threads 1]
 
 ``--duration`` is simulated seconds from the start of the track (default 30 s, about four
 minutes: the start from rest, S1 and most of S2, up to 90 km/h and 1.6 m/s^2; the whole lap
@@ -34,6 +34,8 @@ import os
 import sys
 import time
 from pathlib import Path
+
+import numpy as np
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 ROOT = Path(__file__).resolve().parents[1]
@@ -85,6 +87,9 @@ def main() -> None:
     parser.add_argument("--chunk", type=float, default=0.002, help="output chunk [s]")
     parser.add_argument("--table", type=Path, default=None,
                         help="tyre_table.nc for the cars (default the test rig's, cached)")
+    parser.add_argument("--threads", type=int, default=1,
+                        help="threads of the coupled run's four tyres (more than 1: the "
+                             "one-thread coupled run is timed beside it)")
     args = parser.parse_args()
     pitch, rows = grid_of(args.grid)
     until = args.duration if args.duration > 0.0 else None
@@ -108,8 +113,21 @@ def main() -> None:
 
     two_stage, wall_two_stage = timed("two-stage", run_two_stage, drive, tyre, WHEELS,
                                       args.chunk, until=until, **options)
+    one_thread = None
+    if args.threads > 1:
+        run_coupled(drive, tyre, WHEELS[:1], args.chunk, until=0.02, threads=args.threads,
+                    **options)
+        one_thread, wall_one_thread = timed("coupled, 1 thread", run_coupled, drive, tyre,
+                                            WHEELS, args.chunk, until=until, **options)
     coupled, wall_coupled = timed("coupled", run_coupled, drive, tyre, WHEELS, args.chunk,
-                                  until=until, **options)
+                                  until=until, threads=args.threads, **options)
+    if one_thread is not None:
+        same = all(np.array_equal(a.wear_mass, b.wear_mass)
+                   for a, b in zip(one_thread.states, coupled.states, strict=True))
+        print(f"coupled on 1 thread: {wall_one_thread:.1f} s wall, real-time factor "
+              f"{one_thread.summary['real_time_factor']:.3f}; on {args.threads} threads "
+              f"{wall_coupled:.1f} s, {coupled.summary['real_time_factor']:.3f} (speed-up "
+              f"{wall_one_thread / wall_coupled:.2f}); the same wear to the bit: {same}")
     summary = coupled.summary
     simulated = summary["simulated_s"]
     grid = summary["tyre_grid"]
@@ -152,9 +170,10 @@ def main() -> None:
           f"everything but the brush kernels {100 * summary['overhead_share']:.0f} % of the "
           "loop")
     print(f"coupled real-time factor, four tyres: {summary['real_time_factor']:.3f} "
-          f"(one tyre's share: {4 * simulated / brush:.2f} in its kernel)")
+          f"(one tyre's share: {4 * simulated / brush:.2f} in its kernel; with threads the "
+          "kernels' times overlap)")
     print(f"RESULT wall_two_stage_s={wall_two_stage:.1f} wall_coupled_s={wall_coupled:.1f} "
-          f"rtf_coupled_four_tyres={summary['real_time_factor']:.3f}")
+          f"rtf_coupled_four_tyres={summary['real_time_factor']:.3f} threads={args.threads}")
 
 
 if __name__ == "__main__":

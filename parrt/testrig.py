@@ -7,6 +7,7 @@ of the tyre and the grid. The table is what the vehicle's table tyres interpolat
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import math
@@ -235,14 +236,17 @@ def mirror_symmetric(worn_depth: np.ndarray | None) -> bool:
 
 def _compile_rig(tyre: TyreParameters) -> None:
     """One steady state of ``tyre`` on a coarse grid: compiles the kernels a
-    characterisation runs (the same argument types at any grid)."""
+    characterisation runs (the same argument types at any grid). What it computes is
+    dropped, and so is any error (the characterisation's own points report theirs): its one
+    purpose is the compilation."""
     from parrt.model import TyreModel
     from parrt.rig import RigCondition, steady_state
 
-    coarse = tyre.replace(circumferential_pitch=0.02, lateral_rows=4)
-    steady_state(TyreModel(coarse), RigCondition(10.0, 0.01, 0.0, 0.0,
-                                                 float(tyre["reference_load"])),
-                 passes=0.2, window_pitches=1, max_iterations=1)
+    with contextlib.suppress(Exception):
+        coarse = tyre.replace(circumferential_pitch=0.02, lateral_rows=4)
+        steady_state(TyreModel(coarse), RigCondition(10.0, 0.01, 0.0, 0.0,
+                                                     float(tyre["reference_load"])),
+                     passes=0.2, window_pitches=1, max_iterations=1)
 
 
 def _run_job(tyre: TyreParameters, grid: TableGrid, worn_depth: np.ndarray | None,

@@ -18,16 +18,20 @@ from scenarios.schema import DriveInputs
 from toolbox.inputs import load_yaml
 
 #: Core-seconds of one test-rig characterisation of a new tyre at the reference grid (5 mm x
-#: 20 rows): 39 s on one worker (benchmarks/chain_cost.py, the sweep case).
-RIG_CORE_SECONDS = 40.0
+#: 20 rows): 22.4 s in one process (benchmarks/table_cost.py), 28 s in the sweep case of
+#: benchmarks/chain_cost.py.
+RIG_CORE_SECONDS = 25.0
 #: Share of a characterisation its step responses take (the relaxation lengths, all that
-#: runs for a tyre whose steady forces are cached): 0.6 of ~40 core-seconds.
-RELAXATION_SHARE = 0.02
+#: runs for a tyre whose steady forces are cached): 0.6 of 22.4 core-seconds.
+RELAXATION_SHARE = 0.03
 #: Real-time factor of the 14-DOF car on table tyres, one core (benchmarks/vehicle_ideal_track.py).
 VEHICLE_REAL_TIME_FACTOR = 150.0
 #: Real-time factor of one brush tyre at the reference grid at 3 deg, one core
 #: (benchmarks/brush_kernel.py: 2.10); gentler driving runs faster.
 BRUSH_REAL_TIME_FACTOR = 2.0
+#: The same with the quasi-steady contact on the ideal track (the sweep case of
+#: benchmarks/chain_cost.py: four wheels of a 74 s lap in 57 core-seconds).
+QUASI_STEADY_REAL_TIME_FACTOR = 5.0
 #: Coupled mode runs the four brush tyres inside the car's loop on one core (docs/vehicle.md).
 COUPLED_REAL_TIME_FACTOR = 0.25
 _REFERENCE_BRUSHES = 398 * 20  # brushes of the reference grid
@@ -98,18 +102,33 @@ def check_file(file: Path, workers: int) -> list[tuple[str, float]]:
     return _run_plan(file, workers)
 
 
-def _sweep_plan(file: Path, lap: float, scale: float, wheels: int, workers: int
-                ) -> tuple[str, float]:
-    """The cases of a sweep and their cost: each redrive case characterises its tyre, drives
-    the car and runs the brush tyres on one core; a fixed_hubs case only the brush tyres."""
+def _rig_share(changes: tuple[tuple[str, float], ...]) -> float:
+    """Share of a full characterisation a redrive case's table costs when the nominal
+    case's is cached: none for a case that leaves the tyre as it is, the step responses for
+    one that changes only what the steady forces do not depend on."""
+    from parrt.testrig import STEADY_INDEPENDENT
+
+    names = [path.split(".")[-1] for path, _ in changes if path.startswith("tyre.")]
+    if not names:
+        return 0.0 if changes else 1.0  # the nominal case characterises the tyre first
+    return RELAXATION_SHARE if all(n in STEADY_INDEPENDENT for n in names) else 1.0
+
+
+def _sweep_plan(file: Path, lap: float, scale: float, wheels: int, workers: int,
+                real_time_factor: float) -> tuple[str, float]:
+    """The cases of a sweep and their cost: each redrive case characterises its tyre (or
+    reuses what it shares with another's, :func:`_rig_share`), drives the car and runs the
+    brush tyres on one core; a fixed_hubs case only the brush tyres."""
     from scenarios.sweep_schema import load_sweep
 
     sweep = load_sweep(file)
-    brush = lap * scale * wheels / BRUSH_REAL_TIME_FACTOR
+    brush = lap * scale * wheels / real_time_factor
     redrive = RIG_CORE_SECONDS * scale + lap / VEHICLE_REAL_TIME_FACTOR + brush
     counts = {mode: sum(c.mode == mode for c in sweep.cases) for mode in ("redrive",
                                                                           "fixed_hubs")}
-    core_seconds = counts["redrive"] * redrive + counts["fixed_hubs"] * brush
+    core_seconds = counts["fixed_hubs"] * brush + sum(
+        RIG_CORE_SECONDS * scale * _rig_share(c.changes) + lap / VEHICLE_REAL_TIME_FACTOR
+        + brush for c in sweep.cases if c.mode == "redrive")
     parts = ", ".join(f"{n} {mode}" for mode, n in counts.items() if n)
     return (f"sweep of {len(sweep.targets)} parameters at factors "
             f"{', '.join(f'{f:g}' for f in sweep.factors)}: {len(sweep.cases)} cases ({parts}), "
@@ -139,19 +158,22 @@ def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
 
         intervals = len(mileage_plan(mileage, drive.track.length).spans())
         laps += intervals * (2 if mileage.compare_without_feedback else 1)
+    real_time_factor = (QUASI_STEADY_REAL_TIME_FACTOR if brush.contact == "quasi_steady"
+                        else BRUSH_REAL_TIME_FACTOR)
     if scenario.coupling == "coupled":
-        brush = lap * scale * len(wheels) / 4 / COUPLED_REAL_TIME_FACTOR
+        brush_seconds = lap * scale * len(wheels) / 4 / COUPLED_REAL_TIME_FACTOR
     else:
-        brush = laps * lap * scale * len(wheels) / BRUSH_REAL_TIME_FACTOR / max(
+        brush_seconds = laps * lap * scale * len(wheels) / real_time_factor / max(
             1, min(workers, len(wheels)))
     if "sweep" in load_yaml(file):
-        return [*lines[:-1], _sweep_plan(file, lap, scale, len(wheels), workers)]
+        return [*lines[:-1], _sweep_plan(file, lap, scale, len(wheels), workers,
+                                         real_time_factor)]
     what = (f"brush tyre {tyre.name} ({grid.n_theta} x {grid.y_centres.size} brushes) on "
             f"{', '.join(wheels)}, {scenario.coupling}")
     if mileage is not None:
         what += (f", {mileage.distance / 1e3:g} km of mileage ({laps - 1:.0f} "
                  f"laps simulated) with {mileage.feedback} feedback")
-    lines.append((what, brush))
+    lines.append((what, brush_seconds))
     return lines
 
 

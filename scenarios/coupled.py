@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -170,6 +171,10 @@ class BrushTyres:
     spin_implicit
         Hand the vehicle each tyre's ``dFx/d omega`` for a linearly implicit spin update
         (:meth:`WheelTyre.spin_slope`); ``False``: explicit.
+    threads
+        Threads the four tyres of a step are shared among (wheel ``i`` on thread ``i mod
+        threads``): each tyre's step is its own, so the result is the one-thread result to the
+        bit; the brush kernel runs without the GIL, the Python between them does not.
     """
 
     tyre: TyreParameters
@@ -178,6 +183,7 @@ class BrushTyres:
     pitch: float | None = None
     rows: int | None = None
     spin_implicit: bool = True
+    threads: int = 1
     wheels: list[WheelTyre] = field(init=False)
 
     def __post_init__(self) -> None:
@@ -189,6 +195,10 @@ class BrushTyres:
         self._sum_wheel = np.zeros((4, 2))
         self._in_chunk = 0
         self._chunks: list[tuple[np.ndarray, np.ndarray]] = []
+        if self.threads < 1:
+            raise ValueError(f"threads must be at least 1, not {self.threads}")
+        self._executor = None if self.threads == 1 else ThreadPoolExecutor(
+            max_workers=self.threads - 1, thread_name_prefix="parrt-wheel")
 
     @property
     def times(self) -> StepTimes:
@@ -206,26 +216,29 @@ class BrushTyres:
 
         See :class:`vehicle.simulation.ExternalTyres`.
         """
-        for i, (vx, vy, spin, camber, fz) in enumerate(
-                hub[:, [vk.H_VX, vk.H_VY, vk.H_OMEGA, vk.H_GAMMA, vk.H_FZ]].tolist()):
-            if not fz > 0.0:
-                # off the ground: no force; the brushes keep their state, as in simulation mode
-                forces[i] = 0.0
-                spin_slope[i] = 0.0
-                continue
-            wheel = self.wheels[i]
+        inputs = hub[:, [vk.H_VX, vk.H_VY, vk.H_OMEGA, vk.H_GAMMA, vk.H_FZ]].tolist()
+        if self._executor is None:
+            for i in range(len(inputs)):
+                self._step_wheel(i, inputs[i], dt, forces, spin_slope)
+        else:
+            def share(rank: int) -> None:
+                for i in range(rank, len(inputs), self.threads):
+                    self._step_wheel(i, inputs[i], dt, forces, spin_slope)
+
+            others = [self._executor.submit(share, rank) for rank in range(1, self.threads)]
+            errors = []
             try:
-                mean, fx_mean, fy_mean, fx, fy, mz = wheel.advance(vx, vy, spin, camber, fz,
-                                                                    dt)
-            except FloatingPointError as error:
-                raise TyreBlowUpError(str(error), wheel=i) from error
-            forces[i, 0] = fx
-            forces[i, 1] = fy
-            forces[i, 2] = mz
-            spin_slope[i] = wheel.spin_slope(fz, vx, dt) if self.spin_implicit else 0.0
-            self._sum[i] += mean
-            self._sum_wheel[i, 0] += fx_mean
-            self._sum_wheel[i, 1] += fy_mean
+                share(0)
+            except TyreBlowUpError as error:
+                errors.append(error)
+            for other in others:
+                try:
+                    other.result()
+                except TyreBlowUpError as error:
+                    errors.append(error)
+            if errors:
+                # the first wheel's, whichever thread met it first
+                raise min(errors, key=lambda error: error.wheel)
         self.steps += 1
         self._in_chunk += 1
         if self._in_chunk == self.steps_per_chunk:
@@ -233,6 +246,35 @@ class BrushTyres:
             self._sum = np.zeros((4, N_TOTALS))
             self._sum_wheel = np.zeros((4, 2))
             self._in_chunk = 0
+
+    def _step_wheel(self, i: int, inputs: list[float], dt: float, forces: np.ndarray,
+                    spin_slope: np.ndarray) -> None:
+        """Advance wheel ``i`` over the step; its rows of ``forces``, ``spin_slope`` and the
+        chunk sums are its own."""
+        vx, vy, spin, camber, fz = inputs
+        if not fz > 0.0:
+            # off the ground: no force; the brushes keep their state, as in simulation mode
+            forces[i] = 0.0
+            spin_slope[i] = 0.0
+            return
+        wheel = self.wheels[i]
+        try:
+            mean, fx_mean, fy_mean, fx, fy, mz = wheel.advance(vx, vy, spin, camber, fz, dt)
+        except FloatingPointError as error:
+            raise TyreBlowUpError(str(error), wheel=i) from error
+        forces[i, 0] = fx
+        forces[i, 1] = fy
+        forces[i, 2] = mz
+        spin_slope[i] = wheel.spin_slope(fz, vx, dt) if self.spin_implicit else 0.0
+        self._sum[i] += mean
+        self._sum_wheel[i, 0] += fx_mean
+        self._sum_wheel[i, 1] += fy_mean
+
+    def close(self) -> None:
+        """End the threads (:attr:`threads` > 1)."""
+        if self._executor is not None:
+            self._executor.shutdown()
+            self._executor = None
 
     def _chunk(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """Means of the open chunk; its wear as a rate over a whole chunk, so that rate times
@@ -289,7 +331,7 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
                 pitch: float | None = None, rows: int | None = None,
                 spin_implicit: bool = True,
                 progress: Callable[[str, int, int], None] | None = None,
-                echo: Callable[[str], None] | None = None) -> PipelineRun:
+                echo: Callable[[str], None] | None = None, threads: int = 1) -> PipelineRun:
     """Drive the car of a drive scenario with the brush tyres in the loop.
 
     Parameters
@@ -320,6 +362,9 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
         ``("coupled", percent of the path, 100)``.
     echo
         Where warnings go (sections the car cannot follow); default stderr.
+    threads
+        Threads the four tyres of a vehicle step are shared among (:class:`BrushTyres`);
+        the same result to the bit.
 
     Returns
     -------
@@ -339,14 +384,19 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
     path, findings = prepared_path(drive, echo)
     settings = drive.settings
     dt = settings["time_step"] if time_step is None else float(time_step)
-    tyres = BrushTyres(tyre, chunk, dt, pitch=pitch, rows=rows, spin_implicit=spin_implicit)
+    tyres = BrushTyres(tyre, chunk, dt, pitch=pitch, rows=rows, spin_implicit=spin_implicit,
+                       threads=threads)
 
     def report(share: float) -> None:
         if progress is not None:
             progress("coupled", int(round(100 * share)), 100)
 
-    run = run_external(path, drive.vehicle, drive.table_tyre, drive.driver, settings,
-                       tyres, time_step=dt, until=until, findings=findings, progress=report)
+    try:
+        run = run_external(path, drive.vehicle, drive.table_tyre, drive.driver, settings,
+                           tyres, time_step=dt, until=until, findings=findings,
+                           progress=report)
+    finally:
+        tyres.close()
     grid = tyres.wheels[0].model.grid
     run.extra.update({"tyres": f"brush tyres in the loop ({tyre.name}, {grid.n_theta} x "
                                f"{grid.n_y} brushes)", "coupling": "coupled"})

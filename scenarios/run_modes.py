@@ -154,8 +154,10 @@ def _coupled(brush: BrushRun, drive: DriveScenario, tyre: TyreParameters | None,
              pool: WheelPool, progress: Progress | None) -> LapRun:
     from scenarios.coupled import run_coupled
 
+    # the wheel workers' cores become threads of the one process: the tyres of a step share
+    # them (the same result)
     run = run_coupled(drive, tyre, brush.wheels, brush.chunk, pitch=brush.grid.pitch,
-                      rows=brush.grid.rows, progress=progress)
+                      rows=brush.grid.rows, progress=progress, threads=pool.workers)
     return LapRun(run.vehicle_run, run.tyre_runs, np.stack([s.wear_mass for s in run.states]),
                   {**run.summary, "coupling": "coupled"})
 
@@ -167,4 +169,4 @@ COUPLING.register("two_stage")(_Mode(
 COUPLING.register("coupled")(_Mode(
     _coupled, False,
     "The four brush tyres inside the vehicle loop: the car drives on their forces "
-    "(scenarios.coupled, docs/vehicle.md), one process."))
+    "(scenarios.coupled, docs/vehicle.md), one process, the tyres of a step on its threads."))

@@ -113,7 +113,8 @@ def band_step(state, window, footprint, edge_band, band_substeps, band_width, br
         totals[t] += band_totals[t]
 
 
-@njit(cache=True, error_model="numpy")
+# nogil: coupled mode advances the four tyres of a vehicle step on threads
+@njit(cache=True, error_model="numpy", nogil=True)
 def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mass, y_position,
                  pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge,
                  trail_edge, contact_length, edge_band, band_substeps, band_width, mass,

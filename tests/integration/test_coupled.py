@@ -229,3 +229,46 @@ def test_a_tyre_blow_up_names_the_wheel_time_and_section(drive_files, coarse_tyr
     assert error.section in ("A", "B", "C") and 0.5 < error.time < 5.0
     message = str(error)
     assert "wheel LR" in message and f"section {error.section}" in message and "t = " in message
+
+
+def test_tyres_on_two_threads_give_the_one_thread_run_to_the_bit(drive_files, coarse_tyre,
+                                                                 runs):
+    """Each tyre's step reads and writes only its own state: sharing the four tyres of a
+    vehicle step between two threads changes no bit of the car's or the tyres' run."""
+    drive = load_drive_scenario(drive_files["cruise"])
+    threaded = run_coupled(drive, coarse_tyre, WHEELS, CHUNK, until=UNTIL, echo=print,
+                           threads=2)
+    single = runs[0]
+    for name in single.vehicle_run.data_vars:
+        np.testing.assert_array_equal(threaded.vehicle_run[name].values,
+                                      single.vehicle_run[name].values, err_msg=name)
+    for one, two in zip(single.tyre_runs, threaded.tyre_runs, strict=True):
+        for name in one.data_vars:
+            np.testing.assert_array_equal(two[name].values, one[name].values, err_msg=name)
+    for one, two in zip(single.states, threaded.states, strict=True):
+        np.testing.assert_array_equal(two.wear_mass, one.wear_mass)
+        np.testing.assert_array_equal(two.kinematics, one.kinematics)
+
+
+def test_a_tyre_blow_up_on_a_thread_names_the_wheel(drive_files, coarse_tyre, monkeypatch):
+    """The blow-up of a tyre on the second thread ends the run as on one thread."""
+    from scenarios.coupled import BrushTyres
+
+    original, original_init = WheelTyre.advance, BrushTyres.__post_init__
+
+    def tagged(self):
+        original_init(self)
+        for index, wheel in enumerate(self.wheels):
+            wheel.index = index
+
+    def poisoned(self, vx, vy, spin, camber, fz, dt):
+        if self.index == 3 and self.times.brush > 0.0 and vx > 3.0:
+            self.state.velocity[:] = np.nan  # the right rear tyre's carcass (thread 1)
+        return original(self, vx, vy, spin, camber, fz, dt)
+
+    monkeypatch.setattr(BrushTyres, "__post_init__", tagged)
+    monkeypatch.setattr(WheelTyre, "advance", poisoned)
+    with pytest.raises(RunError) as caught:
+        run_coupled(load_drive_scenario(drive_files["tiny"]), coarse_tyre, WHEELS, CHUNK,
+                    echo=print, threads=2)
+    assert caught.value.wheel == "RR"

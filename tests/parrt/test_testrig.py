@@ -212,3 +212,17 @@ def test_tyres_differing_only_in_damping_share_the_steady_forces(reference_tyre,
                  "relaxation_length_longitudinal"):
         np.testing.assert_array_equal(shared[name].values, full[name].values, err_msg=name)
     np.testing.assert_array_equal(shared["Fy"].values, first["Fy"].values)
+
+
+def test_the_continuation_goes_outward_from_zero_on_each_side():
+    """Every grid value is visited once; each starts from its neighbour nearer zero on its
+    own side (never from the other side of zero), and the predictor's second point is that
+    neighbour's own parent. Written out by hand for an unsorted, asymmetric grid."""
+    from parrt.testrig import continuation_order
+
+    values = np.array([0.3, -0.1, 0.0, 0.1, -0.3, 0.05, 0.2])
+    assert continuation_order(values) == [
+        (2, -1, -1),                                   # 0.0
+        (5, 2, -1), (3, 5, 2), (6, 3, 5), (0, 6, 3),   # 0.05, 0.1, 0.2, 0.3
+        (1, 2, -1), (4, 1, 2),                         # -0.1, -0.3
+    ]
