@@ -259,7 +259,8 @@ def test_refreshed_tables_drive_the_car_anew_on_each_wheels_worn_tyre(tmp_path, 
 
     characterised = []
 
-    def characterise(tyre, grid=None, *, workers=1, progress=None, worn_depth=None):
+    def characterise(tyre, grid=None, *, workers=1, progress=None, worn_depth=None,
+                     steady_forces=None):
         characterised.append(None if worn_depth is None else np.array(worn_depth))
         table = make_table()
         if worn_depth is not None:
