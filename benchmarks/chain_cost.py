@@ -16,7 +16,7 @@ core-seconds (the cold run overlaps the two, the car's beside a rig worker's). E
 
     RESULT cold_wall_s= warm_wall_s= compile_s= table_s= drive_s= brush_s= sweep_case_core_s=
 
-Run (about ten minutes on two idle cores):
+Run (about six minutes on two idle cores):
 
     python benchmarks/chain_cost.py [--workers 2]
 """

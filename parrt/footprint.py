@@ -236,8 +236,10 @@ def belt_row_loads(row_approach: np.ndarray, radius: float, modulus: float, beta
         Contact half-length [m], load per unit width at each edge [N/m] and total load per unit
         width [N/m] of each row.
     """
-    d = np.clip(row_approach, 0.0, None)
-    half = np.clip(np.sqrt(2.0 * radius * d) - 1.0 / beta, 0.0, None)
+    # maximum, not clip: the same values, without clip's wrappers (a footprint solve calls
+    # this some fifteen times)
+    d = np.maximum(row_approach, 0.0)
+    half = np.maximum(np.sqrt(2.0 * radius * d) - 1.0 / beta, 0.0)
     edge_deflection = np.where(half > 0.0, d - half ** 2 / (2.0 * radius), d)
     moment_term = np.where(half > 0.0, 1.0 / (2.0 * beta ** 2 * radius), d)
     edge_load = modulus * (edge_deflection + moment_term) / (2.0 * beta)
