@@ -358,7 +358,9 @@ TABLE_REVISION = 6
 #: the ring and plate still at their static deflection, which only the stiffnesses set, so
 #: the structure's dampers and its masses and inertias do no work there and exert no force
 #: (the brushes' own mass and damping, from the compound, stay). Tyres that differ only in
-#: these share their steady forces; their relaxation lengths (step responses) are their own.
+#: these, or in their wear law (which removes rubber from the brushes' records, not from
+#: the tread the rig's run rolls on), share their steady forces; their relaxation lengths
+#: (step responses) are their own.
 STEADY_INDEPENDENT: tuple[str, ...] = (
     "R_sy", "R_sx", "R_sc", "R_st", "R_rz", "R_rx", "R_rc", "R_rt", "R_sz", "R_sw",
     "ring_mass", "ring_spin_inertia", "ring_tilt_inertia", "plate_mass", "plate_yaw_inertia",
@@ -366,8 +368,8 @@ STEADY_INDEPENDENT: tuple[str, ...] = (
 
 
 def steady_digest(tyre: TyreParameters) -> str:
-    """Hash of what the rig's steady forces depend on: every value but the name and
-    :data:`STEADY_INDEPENDENT`.
+    """Hash of what the rig's steady forces depend on: every value but the name, the wear
+    law and :data:`STEADY_INDEPENDENT`.
 
     Parameters
     ----------
@@ -376,6 +378,7 @@ def steady_digest(tyre: TyreParameters) -> str:
     """
     data = tyre.to_dict()
     data.pop("name")
+    data.pop("wear")
     for values in data.values():
         for name in STEADY_INDEPENDENT:
             values.pop(name, None)

@@ -105,13 +105,15 @@ def check_file(file: Path, workers: int) -> list[tuple[str, float]]:
 def _rig_share(changes: tuple[tuple[str, float], ...]) -> float:
     """Share of a full characterisation a redrive case's table costs when the nominal
     case's is cached: none for a case that leaves the tyre as it is, the step responses for
-    one that changes only what the steady forces do not depend on."""
+    one that changes only what the steady forces do not depend on (a structural damper or
+    inertia, the wear law)."""
     from parrt.testrig import STEADY_INDEPENDENT
 
-    names = [path.split(".")[-1] for path, _ in changes if path.startswith("tyre.")]
-    if not names:
+    tyre = [path.split(".") for path, _ in changes if path.startswith("tyre.")]
+    if not tyre:
         return 0.0 if changes else 1.0  # the nominal case characterises the tyre first
-    return RELAXATION_SHARE if all(n in STEADY_INDEPENDENT for n in names) else 1.0
+    shared = all(parts[1] == "wear" or parts[-1] in STEADY_INDEPENDENT for parts in tyre)
+    return RELAXATION_SHARE if shared else 1.0
 
 
 def _sweep_plan(file: Path, lap: float, scale: float, wheels: int, workers: int,

@@ -348,8 +348,9 @@ def test_a_mileage_of_more_laps_than_a_run_can_simulate_is_refused_before_the_la
 
 def test_the_sweep_estimate_counts_what_a_case_shares_with_the_nominal():
     """A case's test rig costs a whole characterisation when it changes what the steady forces
-    depend on, its step responses only when it changes a structural damper or inertia, and
-    nothing when it leaves the tyre alone (the nominal's table); the nominal pays in full."""
+    depend on, its step responses only when it changes a structural damper or inertia or the
+    wear law, and nothing when it leaves the tyre alone (the nominal's table); the nominal
+    pays in full."""
     from scenarios.check_command import RELAXATION_SHARE, _rig_share
 
     assert _rig_share(()) == 1.0
@@ -358,3 +359,4 @@ def test_the_sweep_estimate_counts_what_a_case_shares_with_the_nominal():
     assert _rig_share((("tyre.structure.R_sy", 100.0),)) == RELAXATION_SHARE
     assert _rig_share((("tyre.structure.R_sy", 100.0), ("tyre.structure.EJ", 5.0))) == 1.0
     assert _rig_share((("vehicle.mass.mass", 1500.0),)) == 0.0
+    assert _rig_share((("tyre.wear.k_w", 5e-11),)) == RELAXATION_SHARE

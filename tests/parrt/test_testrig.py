@@ -167,7 +167,7 @@ def _damped_and_heavier(tyre):
     return tyre.replace(**{name: 1.25 * tyre[name] for name in STEADY_INDEPENDENT})
 
 
-def test_steady_forces_do_not_depend_on_structural_damping_or_inertia(reference_tyre):
+def test_steady_forces_do_not_depend_on_structural_damping_inertia_or_wear(reference_tyre):
     """At steady rolling the ring and plate are at rest at their static deflection, K x = F:
     their dampers (forces R x_dot) and masses (m x_ddot) exert nothing there, so a tyre with
     all of them 25 % up rolls with the same forces, to the bit."""
@@ -181,6 +181,13 @@ def test_steady_forces_do_not_depend_on_structural_damping_or_inertia(reference_
     assert base.converged and changed.converged
     assert (base.fx, base.fy, base.mz) == (changed.fx, changed.fy, changed.mz)
     assert base.plate_yaw == changed.plate_yaw
+    # the wear law takes rubber off the brushes' records, not off the tread of the run: twice
+    # the wear constant and a steeper exponent wear far more at the same forces
+    wearing = tyre.with_law("wear", "energy_rate", k_w=2.0 * tyre.wear.values["k_w"],
+                            a_w=1.3)
+    worn = steady_state(TyreModel(wearing), condition, tolerance=2e-5)
+    assert (worn.fx, worn.fy, worn.mz) == (base.fx, base.fy, base.mz)
+    assert worn.wear_rate > 2.0 * base.wear_rate
 
 
 def test_tyres_differing_only_in_damping_share_the_steady_forces(reference_tyre, tmp_path,
@@ -198,6 +205,8 @@ def test_tyres_differing_only_in_damping_share_the_steady_forces(reference_tyre,
     other = _damped_and_heavier(tyre)
     stiffer = tyre.replace(K_sy=1.25 * tyre["K_sy"])
     assert testrig.steady_digest(other) == testrig.steady_digest(tyre)
+    assert testrig.steady_digest(tyre.with_law("wear", "energy_rate", k_w=1e-10,
+                                               a_w=1.2)) == testrig.steady_digest(tyre)
     assert testrig.steady_digest(stiffer) != testrig.steady_digest(tyre)
     assert testrig.cached_forces_path(stiffer, tiny) != testrig.cached_forces_path(tyre, tiny)
     full = testrig.characterise(other, tiny)
