@@ -34,6 +34,18 @@ from toolbox.inputs import (
 from toolbox.parameter import Parameter
 
 
+def mapping_digest(data: Mapping[str, Any]) -> str:
+    """Stable hash of a nested mapping of parameter values (:meth:`TyreParameters.to_dict`).
+
+    Parameters
+    ----------
+    data : Mapping
+        Names to values or to further such mappings.
+    """
+    text = json.dumps(data, sort_keys=True, default=float)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
 def _p(group: str, name: str, unit: str, lower: float, upper: float, description: str,
        source: str = PAPER_002 + ", Table 1") -> Parameter:
     return Parameter(name, unit, lower, upper, description, source, group)
@@ -222,8 +234,7 @@ class TyreParameters:
 
     def digest(self) -> str:
         """Stable hash of every value: the cache key of tables built from this tyre."""
-        text = json.dumps(self.to_dict(), sort_keys=True, default=float)
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
+        return mapping_digest(self.to_dict())
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], *, file: str | Path | None = None

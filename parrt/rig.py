@@ -287,25 +287,23 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
     settle_steps = max(int(math.ceil(passes * transit / dt)), 1)
     repeat_steps = settle_steps if repeat_passes is None else max(
         int(math.ceil(repeat_passes * transit / dt)), 1)
-    settle = [settle_steps]
     pitch_steps = patch_pitch_steps(model, condition, dt)
     window_steps = max(int(round(window_pitches * pitch_steps)), 1)
     spin = condition.spin(model.rolling_radius(condition.fz))
     structure = model.structure(condition.fz, spin)
 
-    def evaluate(displacement: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(displacement: np.ndarray, settle: int) -> tuple[np.ndarray, np.ndarray]:
         state.displacement[:] = displacement
         state.velocity[:] = 0.0
         state.acceleration[:] = 0.0
         tilt = 0.0 if rigid else float(displacement[RING_CAMBER])
-        _advance(model, condition, state, settle[0], dt, True, tilt)
-        settle[0] = repeat_steps
+        _advance(model, condition, state, settle, dt, True, tilt)
         totals, _ = _advance(model, condition, state, window_steps, dt, True, tilt)
         mean = totals.mean(axis=0)
         return mean, structure.static_deflection(_structure_force(mean))
 
     displacement = np.array(state.displacement) if not rigid else np.zeros(N_STRUCTURE)
-    mean, target = evaluate(displacement)
+    mean, target = evaluate(displacement, settle_steps)
     converged = True
     if not rigid:
         # Broyden's method on the two structural quantities that change what the brushes see:
@@ -324,7 +322,7 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
             x = x + step
             displacement = target.copy()
             displacement[keys] = x
-            mean, target = evaluate(displacement)
+            mean, target = evaluate(displacement, repeat_steps)
             new_residual = target[keys] - x
             change = new_residual - residual
             jacobian += np.outer(change - jacobian @ step, step) / float(step @ step)

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from parrt import __version__
-from parrt.parameters import TyreParameters
+from parrt.parameters import TyreParameters, mapping_digest
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -382,8 +382,7 @@ def steady_digest(tyre: TyreParameters) -> str:
     for values in data.values():
         for name in STEADY_INDEPENDENT:
             values.pop(name, None)
-    text = json.dumps(data, sort_keys=True, default=float)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    return mapping_digest(data)
 
 
 def cache_directory() -> Path:
@@ -394,14 +393,19 @@ def cache_directory() -> Path:
 def cached_table_path(tyre: TyreParameters, grid: TableGrid,
                       worn_depth: np.ndarray | None = None) -> Path:
     """Where the table of ``tyre`` (worn by ``worn_depth`` per row [m]) on ``grid`` is cached."""
+    return _cache_path(f"tyre_table_{tyre.digest()}", grid, worn_depth)
+
+
+def _cache_path(stem: str, grid: TableGrid, worn_depth: np.ndarray | None) -> Path:
+    """``stem`` keyed further by the grid, the worn profile, the version and the revision."""
     worn = ""
     if worn_depth is not None:
         # to 0.1 um: the profile's own resolution is far coarser
         rounded = np.round(np.asarray(worn_depth, dtype=float), 7)
         # "_wornfull": characterised without the mirror symmetry where the profile breaks it
         worn = "_wornfull" + hashlib.sha256(rounded.tobytes()).hexdigest()[:12]
-    return cache_directory() / (f"tyre_table_{tyre.digest()}_{grid.digest()}{worn}_"
-                                f"{__version__}_r{TABLE_REVISION}.nc")
+    return cache_directory() / (f"{stem}_{grid.digest()}{worn}_{__version__}_"
+                                f"r{TABLE_REVISION}.nc")
 
 
 def cached_forces_path(tyre: TyreParameters, grid: TableGrid,
@@ -418,9 +422,7 @@ def cached_forces_path(tyre: TyreParameters, grid: TableGrid,
     worn_depth : numpy.ndarray, optional
         Mean worn depth per lateral row [m], rounded as :func:`cached_table` rounds it.
     """
-    table = cached_table_path(tyre, grid, worn_depth).name
-    return cache_directory() / table.replace(f"tyre_table_{tyre.digest()}",
-                                             f"tyre_forces_{steady_digest(tyre)}", 1)
+    return _cache_path(f"tyre_forces_{steady_digest(tyre)}", grid, worn_depth)
 
 
 def cached_table(tyre: TyreParameters, grid: TableGrid | None = None, *, workers: int = 1,

@@ -62,7 +62,7 @@ def _table_plan(tyre_file: Path, workers: int) -> tuple[str, float]:
     seconds = RIG_CORE_SECONDS * grid.area.size / _REFERENCE_BRUSHES / max(1, min(workers, 2))
     if cached_forces_path(tyre, TableGrid()).is_file():
         return (f"tyre table of {tyre.name}: steady forces cached (a tyre differing only in "
-                "structural damping or inertia), relaxation lengths to run"), \
+                "structural damping, inertia or wear law), relaxation lengths to run"), \
             RELAXATION_SHARE * seconds
     return (f"tyre table of {tyre.name}: to characterise on the test rig "
             f"(cache {cache_directory()})"), seconds

@@ -180,7 +180,12 @@ def build_drive_scenario(read: DriveInputs, *, workers: int = 1,
         if compiling is not None:
             compiling.join()
         table_tyre = TableTyre.from_dataset(table, source=f"{read.tyre_file} (test rig, cached)")
-    text = scenario_text(read.data)
+    return _drive_scenario(read, table_tyre, table, scenario_text(read.data))
+
+
+def _drive_scenario(read: DriveInputs, table_tyre: Any, table: xr.Dataset,
+                    text: str) -> DriveScenario:
+    """The drive scenario of validated inputs on a given table, its text hashed."""
     return DriveScenario(name=read.name, vehicle=read.vehicle, track=read.track,
                          driver=read.driver, settings=read.settings, tyre_file=read.tyre_file,
                          table_tyre=table_tyre, table=table, text=text,
@@ -225,10 +230,7 @@ def _compile_car(read: DriveInputs, tyre: TyreParameters) -> None:
     from vehicle.tyre import TableTyre
 
     table = stand_in_table(tyre)
-    drive = DriveScenario(name=read.name, vehicle=read.vehicle, track=read.track,
-                          driver=read.driver, settings=read.settings, tyre_file=read.tyre_file,
-                          table_tyre=TableTyre.from_dataset(table, source="stand-in"),
-                          table=table, text="", hash="")
+    drive = _drive_scenario(read, TableTyre.from_dataset(table, source="stand-in"), table, "")
     with contextlib.suppress(Exception):  # see the docstring
         run_drive(drive, quiet=True)
 
