@@ -72,19 +72,13 @@ class Footprint:
 def _finish(x: np.ndarray, pressure: np.ndarray, y_widths: np.ndarray, fz: float,
             penetration: float) -> Footprint:
     """Normalise to ``fz`` and find each row's contact extent."""
+    from parrt.kernels.foundation import row_extents
+
     dx = float(x[1] - x[0])
     total = float(np.sum(pressure * y_widths[None, :]) * dx)
     if fz > 0.0 and total > 0.0:
         pressure = pressure * (fz / total)
-    n_y = pressure.shape[1]
-    lead = np.zeros(n_y)
-    trail = np.zeros(n_y)
-    for j in range(n_y):
-        loaded = np.nonzero(pressure[:, j] > 0.0)[0]
-        if loaded.size:
-            # the last loaded node is followed by a zero node: the edge lies between them
-            lead[j] = x[min(loaded[-1] + 1, x.size - 1)]
-            trail[j] = x[max(loaded[0] - 1, 0)]
+    lead, trail = row_extents(x, pressure)
     return Footprint(float(x[0]), dx, pressure, lead, trail, lead - trail, fz, penetration)
 
 
@@ -208,89 +202,26 @@ def crown_gap(x: np.ndarray, y: np.ndarray, radius: float, crown_radius: float, 
     return gap
 
 
-def belt_row_loads(row_approach: np.ndarray, radius: float, modulus: float, beta: float
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Contact of a belt beam on an elastic foundation pressed onto a flat road, per row.
-
-    Inside the contact the belt follows the road, so its deflection is the crown's approach
-    ``d - x**2/(2R)`` and the foundation reacts ``modulus`` times it; outside, the belt's
-    deflection decays as ``exp(-beta u)(A cos beta u + B sin beta u)``. Continuity of
-    deflection, slope and moment at the edge gives the contact half-length
-    ``c = sqrt(2 R d) - 1/beta`` and a concentrated edge load equal to what the foundation carries
-    outside (Hetenyi, beams on elastic foundation).
-
-    Parameters
-    ----------
-    row_approach
-        Approach of each row's crown line into the road [m] (<= 0: no contact).
-    radius
-        Circumferential radius of the crown [m].
-    modulus
-        Foundation modulus [Pa/m].
-    beta
-        Inverse bending length ``(k W / (4 EJ))**0.25`` [1/m].
-
-    Returns
-    -------
-    (half_length, edge_load, total_load)
-        Contact half-length [m], load per unit width at each edge [N/m] and total load per unit
-        width [N/m] of each row.
-    """
-    # maximum, not clip: the same values, without clip's wrappers (a footprint solve calls
-    # this some fifteen times)
-    d = np.maximum(row_approach, 0.0)
-    half = np.maximum(np.sqrt(2.0 * radius * d) - 1.0 / beta, 0.0)
-    edge_deflection = np.where(half > 0.0, d - half ** 2 / (2.0 * radius), d)
-    moment_term = np.where(half > 0.0, 1.0 / (2.0 * beta ** 2 * radius), d)
-    edge_load = modulus * (edge_deflection + moment_term) / (2.0 * beta)
-    edge_load = np.where(d > 0.0, edge_load, 0.0)
-    inside = modulus * 2.0 * (d * half - half ** 3 / (6.0 * radius))
-    return half, edge_load, inside + 2.0 * edge_load
-
-
 @functools.lru_cache(maxsize=64)
-def _modulus(core: tuple[float, ...], inflation_exponent: float, y_centres: tuple[float, ...],
-             y_widths: tuple[float, ...]) -> float:
+def _modulus(core: tuple[float, ...], inflation_exponent: float, y_centres: bytes,
+             y_widths: bytes) -> float:
+    # the rows come as bytes: a cheap key for a call made at every footprint solve
     K_rz, reference_load, radius, crown_radius, EJ, tread_width, pressure, reference = core
-    centres = np.array(y_centres)
-    widths = np.array(y_widths)
+    from scipy.optimize import brentq  # here: reading a tyre file (`parrt check`) needs no scipy
+
+    from parrt.kernels.foundation import carried_load
+
+    gap = np.frombuffer(y_centres) ** 2 / (2.0 * crown_radius)
+    widths = np.frombuffer(y_widths)
     approach = reference_load / K_rz
-    rows = approach - centres ** 2 / (2.0 * crown_radius)
 
     def excess(log_modulus: float) -> float:
         modulus = np.exp(log_modulus)
         beta = (modulus * tread_width / (4.0 * EJ)) ** 0.25
-        _, _, load = belt_row_loads(rows, radius, modulus, beta)
-        return float(np.sum(load * widths)) - reference_load
-
-    from scipy.optimize import brentq  # here: reading a tyre file (`parrt check`) needs no scipy
+        return carried_load(approach, gap, widths, radius, modulus, beta) - reference_load
 
     log_modulus = brentq(excess, np.log(1e3), np.log(1e13), xtol=1e-12)
     return float(np.exp(log_modulus)) * (pressure / reference) ** inflation_exponent
-
-
-def taper(pressure: np.ndarray, half_width: float, dx: float) -> np.ndarray:
-    """Spread each row's pressure with a triangle of the given half-width [m] (load kept).
-
-    The tread layer spreads the belt's contact pressure over about its own thickness, so the
-    pressure falls to zero continuously at the patch edges and the brushes leaving it slide back.
-
-    Parameters
-    ----------
-    pressure
-        ``(n_x, n_y)`` pressure on the footprint grid [Pa].
-    half_width
-        Half-width of the triangle [m].
-    dx
-        Grid spacing along x [m].
-    """
-    n = max(int(round(half_width / dx)), 1)
-    kernel = 1.0 - np.abs(np.arange(-n, n + 1)) / (n + 1)
-    kernel /= kernel.sum()
-    out = np.empty_like(pressure)
-    for j in range(pressure.shape[1]):
-        out[:, j] = np.convolve(pressure[:, j], kernel, mode="same")
-    return out
 
 
 @FOOTPRINT_MODELS.register("foundation")
@@ -313,13 +244,6 @@ class Foundation(FootprintModel):
     )
 
     @staticmethod
-    def _total(radius: float, modulus: float, beta: float, approach: float, gap: np.ndarray,
-               y_widths: np.ndarray) -> float:
-        # the rows' crown gap is the same for every trial approach: computed once per solve
-        _, _, load = belt_row_loads(approach - gap, radius, modulus, beta)
-        return float(np.sum(load * y_widths))
-
-    @staticmethod
     def modulus(tyre: TyreParameters, values: Mapping[str, float], y_centres: np.ndarray,
                 y_widths: np.ndarray) -> float:
         """Foundation modulus [Pa/m]: secant ``K_rz`` at the reference load, then inflation.
@@ -337,43 +261,31 @@ class Foundation(FootprintModel):
         keys = ("K_rz", "reference_load", "unloaded_radius", "crown_radius", "EJ",
                 "tread_width", "inflation_pressure", "reference_pressure")
         return _modulus(tuple(v[k] for k in keys), values["inflation_exponent"],
-                        tuple(y_centres), tuple(y_widths))
+                        np.asarray(y_centres, dtype=float).tobytes(),
+                        np.asarray(y_widths, dtype=float).tobytes())
 
     @staticmethod
     def solve(tyre, values, y_centres, y_widths, fz, tilt, worn_rows, text):
+        from parrt.kernels.foundation import belt_rows, foundation_approach, foundation_pressure
+
         v = tyre.values
         modulus = Foundation.modulus(tyre, values, y_centres, y_widths)
         radius = v["unloaded_radius"]
         beta = (modulus * v["tread_width"] / (4.0 * v["EJ"])) ** 0.25
         gap = crown_gap(np.zeros(1), y_centres, radius, v["crown_radius"], tilt, worn_rows)[0]
-        low = float(np.min(gap))
-        high = low + 1e-3
-        while Foundation._total(radius, modulus, beta, high, gap, y_widths) < fz:
-            high = low + 2.0 * (high - low)
-            if high - low > 0.5 * radius:
-                raise InputError(f"the footprint cannot carry Fz = {fz:g} N",
-                                 key="footprint", expected="a load the crown can carry")
-        from scipy.optimize import brentq
-
-        approach = brentq(lambda a: Foundation._total(radius, modulus, beta, a, gap,
-                                                      y_widths) - fz,
-                          low, high, xtol=1e-13)
+        approach = foundation_approach(gap, np.asarray(y_widths, dtype=float), radius, modulus,
+                                       beta, float(fz))
+        if not np.isfinite(approach):
+            raise InputError(f"the footprint cannot carry Fz = {fz:g} N",
+                             key="footprint", expected="a load the crown can carry")
         rows = approach - gap
-        half, edge_load, _ = belt_row_loads(rows, radius, modulus, beta)
+        half, edge_load, _ = belt_rows(rows, radius, modulus, beta)
         x = _grid(float(np.max(half)) + v["tread_depth"] + 3.0 * GRID_STEP)
-        inside = np.abs(x)[:, None] < half[None, :]
-        pressure = np.where(inside, modulus * (rows[None, :] - x[:, None] ** 2 / (2 * radius)),
-                            0.0)
-        # the belt's edge loads, spread over the tread depth just inside each edge (at least
-        # one grid step, so a row in point contact still carries its load)
-        band = np.clip(np.minimum(v["tread_depth"], half), GRID_STEP, None)
-        in_band = (np.abs(x)[:, None] <= np.maximum(half, 0.5 * GRID_STEP)[None, :]) & (
-            np.abs(x)[:, None] > (half - band)[None, :])
-        counts = np.maximum(in_band.sum(axis=0), 1)
-        pressure = pressure + in_band * (2.0 * edge_load / (counts * GRID_STEP))[None, :]
-        pressure = np.where(rows[None, :] > 0.0, pressure, 0.0)
-        pressure = taper(pressure, v["tread_depth"], GRID_STEP)
-        return _finish(x, np.clip(pressure, 0.0, None), y_widths, fz, approach)
+        # the tread layer spreads the belt's pressure over about its own thickness
+        spread = max(int(round(v["tread_depth"] / GRID_STEP)), 1)
+        pressure = foundation_pressure(x, rows, half, edge_load, radius, modulus,
+                                       v["tread_depth"], GRID_STEP, spread)
+        return _finish(x, pressure, y_widths, fz, approach)
 
 
 @FOOTPRINT_MODELS.register("external")

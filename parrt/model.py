@@ -19,7 +19,7 @@ from parrt.friction import FRICTION_LAWS
 from parrt.grid import BrushGrid, build_grid, coupling_ratios
 from parrt.kernels import N_KINEMATICS, N_STRUCTURE, OUT, UX, UY, VX, VY
 from parrt.parameters import TyreParameters
-from parrt.ring import Structure, build_structure, scaled_elements, vertical_stiffness
+from parrt.ring import Structure, StructureBasis, scaled_elements, vertical_stiffness
 from parrt.wear import WEAR_LAWS
 from toolbox.inputs import InputError
 
@@ -147,6 +147,7 @@ class TyreModel:
         FOOTPRINT_MODELS.get(tyre.footprint.name)
         # every tyre step asks for the rolling radius: the stiffness behind it is kept
         self._vertical_stiffness = vertical_stiffness(tyre)
+        self._structure_basis = StructureBasis.of(tyre)
         self._footprints: OrderedDict[tuple[float, float, bytes], Footprint] = OrderedDict()
         self._factor_key: Footprint | None = None
         self._stepping: dict[tuple[float, float, float], tuple] = {}
@@ -185,7 +186,7 @@ class TyreModel:
 
     def structure(self, fz: float, spin: float) -> Structure:
         """Ring and plate matrices at load ``fz`` [N] and spin [rad/s]."""
-        return build_structure(self.tyre, fz, spin)
+        return self._structure_basis.structure(fz, spin)
 
     def stepping_matrices(self, fz: float, spin: float, dt: float
                           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -91,8 +91,104 @@ def scaled_elements(tyre: TyreParameters, fz: float) -> dict[str, float]:
     return out
 
 
+_SIDEWALL = ((RING_X, "K_sx", "R_sx"), (RING_Y, "K_sy", "R_sy"), (RING_Z, "K_sz", "R_sz"),
+             (RING_CAMBER, "K_sc", "R_sc"), (RING_TORSION, "K_st", "R_st"),
+             (RING_YAW, "K_sw", "R_sw"))
+
+
+@dataclass(frozen=True)
+class StructureBasis:
+    """What of the structure matrices does not depend on load and spin, for one tyre.
+
+    A lap asks for the stepping matrices at a new load and spin every chunk, some fifteen
+    thousand times a wheel; built from this the matrices cost a few array operations.
+    """
+
+    mass: np.ndarray
+    sidewall_stiffness: np.ndarray
+    sidewall_damping: np.ndarray
+    # the residual springs' direction products: longitudinal, lateral (both K_rx, R_rx), yaw
+    directions: tuple[np.ndarray, np.ndarray, np.ndarray]
+    residual_stiffness: tuple[float, float]  # K_rx, K_rt at the reference load
+    residual_damping: tuple[float, float, float, float]  # R_rx, R_rt, R_rz, R_rc at it
+    spin_inertia: float
+    reference_load: float
+    load_exponent: float
+
+    @classmethod
+    def of(cls, tyre: TyreParameters) -> StructureBasis:
+        """The basis of ``tyre``.
+
+        Parameters
+        ----------
+        tyre
+            Tyre parameters.
+        """
+        v = tyre.values
+        elements = scaled_elements(tyre, v["reference_load"])
+        radius = v["unloaded_radius"]
+        mass = np.diag([v["ring_mass"], v["ring_mass"], v["ring_mass"], v["ring_tilt_inertia"],
+                        v["ring_spin_inertia"], v["ring_tilt_inertia"], v["plate_mass"],
+                        v["plate_mass"], v["plate_yaw_inertia"]])
+        stiffness = np.zeros((N_STRUCTURE, N_STRUCTURE))
+        damping = np.zeros((N_STRUCTURE, N_STRUCTURE))
+        for dof, k_name, r_name in _SIDEWALL:
+            stiffness[dof, dof] += elements[k_name]
+            damping[dof, dof] += elements[r_name]
+        longitudinal = np.zeros(N_STRUCTURE)
+        longitudinal[[RING_X, RING_TORSION, PLATE_X]] = (-1.0, radius, 1.0)
+        lateral = np.zeros(N_STRUCTURE)
+        lateral[[RING_Y, RING_CAMBER, PLATE_Y]] = (-1.0, -radius, 1.0)
+        yaw = np.zeros(N_STRUCTURE)
+        yaw[[RING_YAW, PLATE_YAW]] = (-1.0, 1.0)
+        return cls(mass, stiffness, damping,
+                   tuple(np.outer(d, d) for d in (longitudinal, lateral, yaw)),
+                   (v["K_rx"], v["K_rt"]), (v["R_rx"], v["R_rt"], v["R_rz"], v["R_rc"]),
+                   v["ring_spin_inertia"], v["reference_load"], v["load_exponent"])
+
+    def structure(self, fz: float, spin: float) -> Structure:
+        """The structure matrices (:func:`build_structure`).
+
+        Parameters
+        ----------
+        fz
+            Vertical load [N], for the load-dependent elements.
+        spin
+            Ring spin rate about +y [rad/s], for the gyroscopic terms.
+        """
+        load_ratio = max(fz, 1e-3 * self.reference_load) / self.reference_load
+        load_factor = load_ratio ** self.load_exponent
+        k_rx, k_rt = (k * load_factor for k in self.residual_stiffness)
+        r_rx, r_rt, r_rz, r_rc = (r * load_factor for r in self.residual_damping)
+        longitudinal, lateral, yaw = self.directions
+        stiffness = self.sidewall_stiffness + k_rx * longitudinal
+        stiffness += k_rx * lateral
+        stiffness += k_rt * yaw
+        damping = self.sidewall_damping + r_rx * longitudinal
+        damping += r_rx * lateral
+        damping += r_rt * yaw
+        # residual vertical and camber damping act between ring and road (through the
+        # footprint)
+        damping[RING_Z, RING_Z] += r_rz
+        damping[RING_CAMBER, RING_CAMBER] += r_rc
+        # gyroscopic coupling of the spinning ring. Rolling forward it spins about +y (ISO),
+        # and a camber phi (about x) and yaw psi (about z) tilt its axis to
+        # y + phi z - psi x, so L = I_s Omega (y + phi z - psi x) + I_t (phi_dot x + psi_dot z)
+        # and dL/dt = M: I_t phi_ddot - I_s Omega psi_dot = M_x,
+        # I_t psi_ddot + I_s Omega phi_dot = M_z
+        gyro = self.spin_inertia * spin
+        damping[RING_CAMBER, RING_YAW] -= gyro
+        damping[RING_YAW, RING_CAMBER] += gyro
+        return Structure(self.mass, damping, stiffness)
+
+
 def build_structure(tyre: TyreParameters, fz: float, spin: float) -> Structure:
     """Structure matrices at load ``fz`` [N] and ring spin rate ``spin`` [rad/s].
+
+    Sidewall springs and dampers between hub and ring (scaled with inflation), residual ones
+    between the ring's lowest point and the plate (scaled with load), residual vertical and
+    camber damping between ring and road, and the spinning ring's gyroscopic coupling of camber
+    and yaw (:class:`StructureBasis`).
 
     Parameters
     ----------
@@ -104,43 +200,7 @@ def build_structure(tyre: TyreParameters, fz: float, spin: float) -> Structure:
         Ring spin rate about +y [rad/s], for the gyroscopic terms: positive rolling forward
         (``parrt.rig.RigCondition.spin``).
     """
-    v = tyre.values
-    e = scaled_elements(tyre, fz)
-    radius = v["unloaded_radius"]
-    n = N_STRUCTURE
-    mass = np.diag([v["ring_mass"], v["ring_mass"], v["ring_mass"], v["ring_tilt_inertia"],
-                    v["ring_spin_inertia"], v["ring_tilt_inertia"], v["plate_mass"],
-                    v["plate_mass"], v["plate_yaw_inertia"]])
-    stiffness = np.zeros((n, n))
-    damping = np.zeros((n, n))
-    sidewall = ((RING_X, "K_sx", "R_sx"), (RING_Y, "K_sy", "R_sy"), (RING_Z, "K_sz", "R_sz"),
-                (RING_CAMBER, "K_sc", "R_sc"), (RING_TORSION, "K_st", "R_st"),
-                (RING_YAW, "K_sw", "R_sw"))
-    for dof, k_name, r_name in sidewall:
-        stiffness[dof, dof] += e[k_name]
-        damping[dof, dof] += e[r_name]
-    # residual springs from the ring's lowest point (x_r - R theta_y, y_r + R theta_x) to the plate
-    longitudinal = np.zeros(n)
-    longitudinal[[RING_X, RING_TORSION, PLATE_X]] = (-1.0, radius, 1.0)
-    lateral = np.zeros(n)
-    lateral[[RING_Y, RING_CAMBER, PLATE_Y]] = (-1.0, -radius, 1.0)
-    yaw = np.zeros(n)
-    yaw[[RING_YAW, PLATE_YAW]] = (-1.0, 1.0)
-    for vector, k_name, r_name in ((longitudinal, "K_rx", "R_rx"), (lateral, "K_rx", "R_rx"),
-                                   (yaw, "K_rt", "R_rt")):
-        stiffness += e[k_name] * np.outer(vector, vector)
-        damping += e[r_name] * np.outer(vector, vector)
-    # residual vertical and camber damping act between ring and road (through the footprint)
-    damping[RING_Z, RING_Z] += e["R_rz"]
-    damping[RING_CAMBER, RING_CAMBER] += e["R_rc"]
-    # gyroscopic coupling of the spinning ring. Rolling forward it spins about +y (ISO), and a
-    # camber phi (about x) and yaw psi (about z) tilt its axis to y + phi z - psi x, so
-    # L = I_s Omega (y + phi z - psi x) + I_t (phi_dot x + psi_dot z) and
-    # dL/dt = M: I_t phi_ddot - I_s Omega psi_dot = M_x, I_t psi_ddot + I_s Omega phi_dot = M_z
-    gyro = v["ring_spin_inertia"] * spin
-    damping[RING_CAMBER, RING_YAW] -= gyro
-    damping[RING_YAW, RING_CAMBER] += gyro
-    return Structure(mass, damping, stiffness)
+    return StructureBasis.of(tyre).structure(fz, spin)
 
 
 def lateral_stiffness(tyre: TyreParameters, fz: float) -> float:
