@@ -7,11 +7,15 @@ their share of it), the real-time factor (simulated seconds per wall second) and
 Then the same tyre with its brush layer on all cores (``threads`` of parrt.rig.simulate, one
 per core): one thread and all cores measured alternately ``--repeats`` times, each figure
 printed, the medians giving ``rtf_one_tyre`` and ``rtf_one_tyre_all_cores``, and
-``parallel_efficiency = rtf_all / (rtf_1 * cores)``; the load average before and after, and
-the cores each run was given (processor time of the process over wall time), as another
-process sharing the cores lowers the threaded figure most (its threads wait for each other
-twice a step; and where the kernel groups the processes of a session, as Linux's autogroup
-does, a busy other session leaves this one a single core whatever its threads). Wall times
+``parallel_efficiency = rtf_all / (rtf_1 * cores)``; then two tyres at once, each on its own
+thread with nothing shared (``rtf_two_tyres_at_once`` for the two, and
+``two_tyre_efficiency``, that over twice one alone): what the two cores give when nothing
+waits, the ceiling of ``parallel_efficiency`` on the machine as it is at the time. The load
+average before and after, and the cores each run was given (processor time of the process
+over wall time): another process sharing the cores lowers the threaded figure most (its
+threads wait for each other twice a step; and where the kernel groups the processes of a
+session, as Linux's autogroup does, a busy other session leaves this one a single core
+whatever its threads). Wall times
 are noisy on a shared machine: compare kernel variants in one process, alternating. Run:
 
     python benchmarks/brush_kernel.py [--simulated 0.2] [--threads N] [--repeats 3]
@@ -59,6 +63,22 @@ def measure(model, condition, duration, kernel=None, threads=1, cpu=None):
     return run, wall, updates
 
 
+def _two_tyres_at_once(model, condition, duration) -> float:
+    """Wall time [s] of two tyres, each on its own thread and its own state, over ``duration``
+    [s] each: the same brush work as one tyre on two threads, but nothing shared, so what two
+    cores give this process when nothing waits for anything (the kernel runs without the
+    GIL)."""
+    starts = [steady_state(model, condition).state for _ in range(2)]
+    threads = [threading.Thread(target=simulate, args=(model, condition, duration),
+                                kwargs={"state": start}) for start in starts]
+    began = time.perf_counter()
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    return time.perf_counter() - began
+
+
 def _rank_path_one_thread(*arguments) -> None:
     run_threads(arguments, 1)
 
@@ -102,12 +122,14 @@ def main() -> None:
     measure(model, condition, 20 * dt, threads=args.threads)
     walls = {1: [], args.threads: []}
     cores = {1: [], args.threads: []}
+    pair_walls = []
     runs = {}
     for _ in range(args.repeats):
         for threads in walls:
             runs[threads], wall, updates = measure(model, condition, args.simulated,
                                                    threads=threads, cpu=cores[threads])
             walls[threads].append(wall)
+        pair_walls.append(_two_tyres_at_once(model, condition, args.simulated))
     run = runs[1]
     same_bits = (runs[1].totals.tobytes() == runs[args.threads].totals.tobytes()
                  and runs[1].structure.tobytes() == runs[args.threads].structure.tobytes())
@@ -116,6 +138,9 @@ def main() -> None:
     rtf = args.simulated / wall
     rtf_all = args.simulated / statistics.median(walls[args.threads])
     efficiency = rtf_all / (rtf * args.threads)
+    # two independent tyres at once: what the machine's two cores give, against one tyre alone
+    rtf_pair = 2.0 * args.simulated / statistics.median(pair_walls)
+    pair_efficiency = rtf_pair / (rtf * 2.0)
     # where a threaded run loses against one thread: the threads' own path on one thread
     # (records and their ordered sum, no second thread) and the barrier alone
     rank_walls = [measure(model, condition, args.simulated, kernel=_rank_path_one_thread)[1]
@@ -139,6 +164,10 @@ def main() -> None:
               + ", ".join(f"{args.simulated / t:.3f}" for t in times)
               + f" (median {args.simulated / statistics.median(times):.3f}); cores received "
               + ", ".join(f"{c:.2f}" for c in cores[threads]))
+    print("two tyres at once, each on its own thread (nothing shared): real-time factor "
+          + ", ".join(f"{2.0 * args.simulated / t:.3f}" for t in pair_walls)
+          + f" for the two (median {rtf_pair:.3f}): the cores give {pair_efficiency:.2f} of "
+          "twice one alone")
     print(f"the threads' path on one thread: real-time factor {rtf_rank:.3f}; a barrier of "
           f"{args.threads} threads: {barrier_us:.2f} us")
     load_after = os.getloadavg()
@@ -150,7 +179,8 @@ def main() -> None:
           f"speedup_vs_numpy={numba_rate / numpy_rate:.1f} "
           f"rtf_one_tyre_all_cores={rtf_all:.3f} parallel_efficiency={efficiency:.2f} "
           f"threads={args.threads} cores_received_all={statistics.median(cores[args.threads]):.2f} "
-          f"rtf_rank_path_one_thread={rtf_rank:.3f} barrier_us={barrier_us:.2f}")
+          f"rtf_rank_path_one_thread={rtf_rank:.3f} barrier_us={barrier_us:.2f} "
+          f"rtf_two_tyres_at_once={rtf_pair:.3f} two_tyre_efficiency={pair_efficiency:.2f}")
 
 
 if __name__ == "__main__":

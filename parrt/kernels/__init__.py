@@ -15,7 +15,8 @@ difference of nearly equal numbers.
   release, its end velocity);
 * :mod:`~parrt.kernels.brush_update`: one brush's update over a step or sub-step;
 * :mod:`~parrt.kernels.brush`: one step of the brush layer on one thread;
-* :mod:`~parrt.kernels.brush_rows`: the same step shared among threads (blocks of rows);
+* :mod:`~parrt.kernels.brush_rows`: the same step shared among threads (blocks of the
+  window taken as they come);
 * :mod:`~parrt.kernels.structure`: the ring and plate's Newmark step;
 * :mod:`~parrt.kernels.loop`: the time loop on imposed hub motion, on one thread or shared
   among several;
@@ -33,12 +34,15 @@ the road on the tyre; SI units throughout.
 from __future__ import annotations
 
 from parrt.kernels.brush import (
+    COLUMNS_PER_BLOCK,
     EDGE_SUBSTEPS,
+    block_count,
     brush_layer_step,
+    combine_blocks,
     layer_step,
     layer_work,
 )
-from parrt.kernels.brush_rows import layer_pool, layer_rows, layer_sum
+from parrt.kernels.brush_rows import layer_blocks
 from parrt.kernels.friction import (
     COULOMB,
     HUEMER,
@@ -203,7 +207,8 @@ __all__ = [
     "ENERGY_RATE_EVOLUTION", "FRICTION_CODES", "HUEMER", "IN", "LN10", "NO_FRICTION", "NO_WEAR",
     "N_KINEMATICS", "N_STRUCTURE", "N_TOTALS", "OUT", "PLATE_X", "PLATE_Y", "PLATE_YAW",
     "POWER_LAW", "POWER_LAW_SLIDING_DISTANCE", "PRESSURE_FLOOR", "RING_CAMBER", "RING_TORSION",
-    "RING_X", "RING_Y", "RING_YAW", "RING_Z", "SAVKOOR", "SLIDE_FIELDS", "SOLVE_MAX_ITERATIONS",
+    "RING_X", "RING_Y", "RING_YAW", "RING_Z", "COLUMNS_PER_BLOCK", "SAVKOOR", "SLIDE_FIELDS",
+    "SOLVE_MAX_ITERATIONS",
     "SOLVE_STEP_TOLERANCE", "SOLVE_WORK_FIELDS", "S_ADMITTANCE", "S_BASE_Y", "S_DRIVE",
     "S_DRIVE_X", "S_DRIVE_Y", "S_FACTOR", "S_GUESS", "S_H", "S_NORMAL", "S_UX", "S_UY", "S_VX",
     "S_VY", "S_X", "TABLE_LOG_SPEED_MAX", "TABLE_LOG_SPEED_MIN", "TABLE_LOG_SPEED_STEP",
@@ -214,7 +219,7 @@ __all__ = [
     "W_TOP", "W_Z", "advance_tyre", "advance_tyre_rank", "atomic_add", "atomic_load",
     "band_step", "barrier", "brush_layer_step", "creep_limited",
     "end_velocity", "flush_stale_caches", "friction_coefficient", "friction_table",
-    "layer_pool", "layer_rows", "layer_step", "layer_sum", "layer_work",
+    "block_count", "combine_blocks", "layer_blocks", "layer_step", "layer_work",
     "log_speed_shape", "mid_step_neighbours", "neighbour_prediction", "newmark_step",
     "nominal_pressure", "pressure_factor", "pressure_factor_grid", "release_brush",
     "row_values", "sliding_speed", "solve_sliding_batch", "solve_sliding_speed",

@@ -1,17 +1,18 @@
 """numba kernels of the brush layer: one step of the brushes in the patch window.
 
-The brush update is written once, in :func:`advance_rows`, which advances a block of rows and
-either sums their terms of the step's totals (:func:`layer_step`, one thread) or records them
-brush by brush (:func:`parrt.kernels.brush_rows.layer_rows`, several threads, summed in the same
-order by :func:`parrt.kernels.brush_rows.layer_sum`). Conventions: ISO 8855 axes at the contact
-centre (x forward, y left, z up); forces are those of the road on the tyre; SI units throughout.
-Twin: ``tests/reference/brush_numpy.py``.
+The brush update is written once, in :func:`advance_rows`, which advances blocks of
+:data:`COLUMNS_PER_BLOCK` columns of the patch window and sums their terms of the step's totals
+block by block. The totals are the blocks' sums added in block order (:func:`combine_blocks`),
+whether one thread advances every block (:func:`layer_step`) or several threads share them
+(:func:`parrt.kernels.brush_rows.layer_blocks`): the same sums to the bit, whoever did a block.
+Conventions: ISO 8855 axes at the contact centre (x forward, y left, z up); forces are those of
+the road on the tyre; SI units throughout. Twin: ``tests/reference/brush_numpy.py``.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import literally, njit
+from numba import njit
 
 from parrt.kernels.brush_update import (
     EDGE_SUBSTEPS,
@@ -55,9 +56,34 @@ from parrt.kernels.layout import (
 from parrt.kernels.neighbours import mid_step_neighbours
 from parrt.kernels.patch import release_brush, row_values
 from parrt.kernels.solve import solve_sliding_batch, solve_sliding_speed
+from parrt.kernels.sync import atomic_add
 from parrt.kernels.wear import wear_mass_increment
 
-__all__ = ["EDGE_SUBSTEPS", "advance_rows", "brush_layer_step", "layer_step", "layer_work"]
+__all__ = ["CLAIM_SLOT", "EDGE_SUBSTEPS", "COLUMNS_PER_BLOCK", "advance_rows", "block_count",
+           "brush_layer_step", "combine_blocks", "layer_step", "layer_work"]
+
+# the slot of a counter array that counts the blocks of the window taken (by the threads of a step:
+# parrt.kernels.loop.threads_work; slots 0 and 1 are the barrier's)
+CLAIM_SLOT = 2
+# columns of the patch window (brushes one behind another, every row of each) a block of the
+# brush layer holds: the unit its totals are summed in, and the unit threads share. A column's
+# brushes lie together in memory, so threads writing different blocks do not take cache lines
+# from each other at every brush; some ten blocks a step let a thread on a slower core take
+# fewer of them
+COLUMNS_PER_BLOCK = 4
+
+
+@njit(cache=True)
+def block_count(n_w):
+    """Blocks of :data:`COLUMNS_PER_BLOCK` columns (the last may hold fewer) in a window of
+    ``n_w`` columns.
+
+    Parameters
+    ----------
+    n_w : int
+        Columns of the window.
+    """
+    return (n_w + COLUMNS_PER_BLOCK - 1) // COLUMNS_PER_BLOCK
 
 
 @njit(cache=True, error_model="numpy")
@@ -171,14 +197,14 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
          contact_length), edge_band, (mass, stiffness, damping, area, width, coupling),
         (slip_x, slip_y, yaw_rate, rolling_speed, travel_speed), dt,
         (friction_code, friction_params, friction_table, wear_code, wear_params, rho,
-         land_ratio), old, totals, layer_work(theta_index.shape[0], kinematics.shape[1]), 0,
+         land_ratio), old, totals, layer_work(theta_index.shape[0], kinematics.shape[1], 1), 0,
         (x_position, 0.0, 0.0))
 
 
 @njit(cache=True, error_model="numpy")
-def layer_work(n_w, n_y):
-    """Work arrays of :func:`layer_step` for a window of ``n_w`` by ``n_y`` brushes: those of
-    :func:`advance_rows` for one group of rows that sums its terms (the records unused).
+def layer_work(n_w, n_y, n_slots):
+    """Work arrays of :func:`advance_rows` for a window of ``n_w`` by ``n_y`` brushes,
+    advanced by ``n_slots`` threads at once.
 
     Parameters
     ----------
@@ -186,12 +212,48 @@ def layer_work(n_w, n_y):
         Brushes of the window around the belt.
     n_y
         Rows.
+    n_slots
+        Threads; each has its own slot of the sliding brushes' arrays.
+
+    Returns
+    -------
+    tuple
+        Per slot: the sliding brushes' indices (``i, j, w``), fields
+        (:data:`~parrt.kernels.layout.SLIDE_FIELDS`), solve work and pending list (room for
+        the whole window); per block: its sums of the brushes' terms (``TOTAL_*`` slots, the
+        exit energy's holding the energy released); the block counter of one thread
+        (:func:`layer_step`).
     """
     capacity = n_w * n_y
-    return (np.empty((1, capacity, 3), dtype=np.int64), np.empty((1, SLIDE_FIELDS, capacity)),
-            np.empty((1, SOLVE_WORK_FIELDS, capacity)), np.empty((1, capacity), dtype=np.int64),
-            np.empty((1, 1, 1, N_TOTALS)), np.zeros((1, 1), dtype=np.int64),
-            np.zeros((1, 1), dtype=np.int8))
+    return (np.empty((n_slots, capacity, 3), dtype=np.int64),
+            np.empty((n_slots, SLIDE_FIELDS, capacity)),
+            np.empty((n_slots, SOLVE_WORK_FIELDS, capacity)),
+            np.empty((n_slots, capacity), dtype=np.int64),
+            np.zeros((block_count(n_w), N_TOTALS)), np.zeros(3, dtype=np.int64))
+
+
+@njit(cache=True, error_model="numpy")
+def combine_blocks(block_sums, dt, totals):
+    """The step's totals from its blocks' sums, added in block order.
+
+    Parameters
+    ----------
+    block_sums : float64[n_blocks, N_TOTALS]
+        :func:`advance_rows`'s sums of each block.
+    dt : float
+        Step [s].
+    totals : float64[N_TOTALS]
+        Out: the step's totals, as of :func:`brush_layer_step`.
+    """
+    sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    for block in range(block_sums.shape[0]):
+        sums = add_terms(sums, (
+            block_sums[block, 0], block_sums[block, 1], block_sums[block, 2],
+            block_sums[block, 3], block_sums[block, 4], block_sums[block, 5],
+            block_sums[block, 6], block_sums[block, 7], block_sums[block, 8],
+            block_sums[block, 9], block_sums[block, 10], block_sums[block, 11],
+            block_sums[block, 12]))
+    write_totals(sums, sums[TOTAL_EXIT_ENERGY], dt, totals)
 
 
 @njit(inline="always", error_model="numpy")
@@ -241,32 +303,43 @@ def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, o
         whole step [m], and how far behind [m] and before [m] its row's trailing edge a brush
         is in the band.
     """
+    claims = work[5]
+    claims[CLAIM_SLOT] = 0
     # ``part + 0``: an int, not the caller's literal 0, 1 or 2, so that the brush update is
     # compiled once for the three parts (each literal compiled all of it anew: 10-14 s of a
     # cold start each), the part a branch at run time
-    advance_rows(0, 1, state, window, footprint, edge_band, brushes, motion, dt, laws, old, work,
-                 part + 0, band, False, totals)
+    advance_rows(claims, 0, 0, state, window, footprint, edge_band, brushes, motion, dt, laws,
+                 old, work, part + 0, band,
+                 row_constants(brushes, footprint[7], motion[4], dt, state[0].shape[1]))
+    combine_blocks(work[4], dt, totals)
 
 
 @njit(cache=True, error_model="numpy")
-def advance_rows(group, n_groups, state, window, footprint, edge_band, brushes, motion, dt, laws,
-                 old, pool, part, band, recording, totals):
-    """Advance the brushes of block ``group`` of ``n_groups`` of rows (rows
-    ``group n_y // n_groups`` up to ``(group + 1) n_y // n_groups``) by one step, as
-    :func:`brush_layer_step` documents; sum their terms of the totals into ``totals``, or,
-    ``recording``, record them brush by brush in ``pool`` for
-    :func:`parrt.kernels.brush_rows.layer_sum`.
+def advance_rows(claims, claim_base, slot, state, window, footprint, edge_band, brushes, motion,
+                 dt, laws, old, work, part, band, row_terms):
+    """Advance the brushes of the blocks of the window this thread takes by one step, as
+    :func:`brush_layer_step` documents, and write the sums of each block's terms of the totals
+    to ``work``'s block sums.
 
-    Within a step every brush reads only its own state and the neighbours' predicted
-    deflections in ``old`` (written before the step), and writes only its own state and its
-    own records: groups of rows are independent, and ``n_groups`` threads may each advance one
-    at once (:func:`parrt.kernels.loop.advance_tyre_rank`). Each group solves its own sliding
-    brushes (the batch solve is per brush, whatever the batch).
+    Block ``b`` holds the window's columns ``b COLUMNS_PER_BLOCK`` up to ``(b + 1)
+    COLUMNS_PER_BLOCK`` (or the last), every row of each; the thread takes blocks from the
+    counter ``claims[CLAIM_SLOT]`` until it passes the last, all in turn on one thread. Within
+    a step every brush reads only its own state and the neighbours' predicted deflections in
+    ``old`` (written before the step), and writes only its own state: blocks are independent,
+    and threads may each advance theirs at once (:func:`parrt.kernels.brush_rows.layer_blocks`),
+    in the slides' slot ``slot`` of ``work``. The thread's whole steps' slides are solved
+    together once its blocks are done (the batch solve is per brush, whatever the batch), each
+    added to its block's sums after the block's other brushes and in the order they were met:
+    a block's sums do not depend on which thread took it, nor on what else it took.
 
     Parameters
     ----------
-    group, n_groups : int
-        Which group of rows, of how many.
+    claims : int64[3]
+        Counters; slot ``CLAIM_SLOT`` counts the blocks taken (shared among the threads).
+    claim_base : int
+        The count at which this layer's blocks start: block ``claims - claim_base``.
+    slot : int
+        Which slot of ``work``'s sliding-brush arrays (one per thread).
     state, window, footprint : tuple
         As of :func:`layer_step`.
     edge_band : float
@@ -279,22 +352,15 @@ def advance_rows(group, n_groups, state, window, footprint, edge_band, brushes, 
         As of :func:`layer_step`.
     old : float64[n_w, n_y, 2]
         The neighbours' deflections [m].
-    pool : tuple
-        ``(slide_index, slide, solve_work, pending, record, used, slid)``:
-        :func:`parrt.kernels.brush_rows.layer_pool` of the window and groups (the group's part
-        is written), or :func:`layer_work` for one group that does not record.
+    work : tuple
+        :func:`layer_work` of the window; the slot's slides and the blocks' sums written.
     part : int
         Which brushes: 0 all, 1 outside the trailing band, 2 inside it.
     band : tuple
         As of :func:`layer_step`.
-    recording : bool
-        Record the brushes' terms in ``pool`` (``totals`` untouched) instead of summing them
-        into ``totals``.
-    totals : float64[N_TOTALS]
-        Out, unless ``recording``: the step's totals, as of :func:`brush_layer_step`.
+    row_terms : tuple
+        :func:`~parrt.kernels.brush_update.row_constants` of the step.
     """
-    # one specialisation each for summing and recording, their branches resolved at compile time
-    literally(recording)
     kinematics, flags, pass_energy, wear_mass = state
     theta_index, x_position, y_position = window
     (pressure_grid, factor_grid, grid_x0, grid_dx, pressure_scale, lead_edge, trail_edge,
@@ -302,210 +368,203 @@ def advance_rows(group, n_groups, state, window, footprint, edge_band, brushes, 
     mass, stiffness, damping, area, width, coupling = brushes
     slip_x, slip_y, yaw_rate, rolling_speed, travel_speed = motion
     friction_code, friction_params, friction_table, wear_code, wear_params, rho, land_ratio = laws
-    slide_index, slide, solve_work, pending, record, used, slid = pool
+    slide_index, slide, solve_work, pending = work[0], work[1], work[2], work[3]
+    block_sums = work[4]
+    group = slot  # the slides' slot
     member_x, member_travel, band_width = band
     n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
     coupled = coupling[0] > 0.0 or coupling[1] > 0.0
-    (k_around_row, k_across_row, k_total_row, m_h_row, viscous_row,
-     covered_row) = row_constants(brushes, contact_length, travel_speed, dt, n_y)
+    k_around_row, k_across_row, k_total_row, m_h_row, viscous_row, covered_row = row_terms
     travel = abs(rolling_speed) * dt
     n_grid = pressure_grid.shape[0]
     peak_z, bell_width = log_speed_shape(friction_code, friction_params)
     band_low, band_high = band_limits(part, trail_edge, member_travel, band_width)
-    # the group takes a block of consecutive rows, its own brushes and records: a brush's
-    # state shares its cache line with the rows beside it, which another thread writing
-    # would take from this one's cache at every brush
-    row_low = (group * n_y) // n_groups
-    row_high = ((group + 1) * n_y) // n_groups
-    # one thread sums the brushes' terms in registers; threads record them
-    sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    released = 0.0
+    n_blocks = block_sums.shape[0]
     n_slide = 0
-    for w in range(n_w):
-        if recording:
-            for j in range(row_low, row_high):
-                used[j, w] = 0
-                slid[j, w] = 0
-        if part == 2 and not band_low < member_x[w] < band_high:
-            continue
-        i = theta_index[w]
-        x_end = x_position[w]
-        for j in range(row_low, row_high):
-            if part != 0:
-                in_band = (trail_edge[j] - member_travel < member_x[w]
-                           < trail_edge[j] + band_width)
-                if in_band != (part == 2):
-                    continue
-            if flags[i, j] == OUT and not (trail_edge[j] - travel < x_end
-                                           < lead_edge[j] + travel):
-                # out of the patch, and every position of this step is beyond its ends
+    while True:
+        # the next block not yet taken: in order on one thread, as they come on
+        # several (claims counts the takes of all of them)
+        block = atomic_add(claims, CLAIM_SLOT, 1) - claim_base
+        if block >= n_blocks:
+            break
+        column_low = block * COLUMNS_PER_BLOCK
+        column_high = min(column_low + COLUMNS_PER_BLOCK, n_w)
+        # the block's sums in registers; its whole steps' slides are added after the
+        # batch solve
+        sums = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        released = 0.0
+        for w in range(column_low, column_high):
+            if part == 2 and not band_low < member_x[w] < band_high:
                 continue
-            y = y_position[j]
-            k = stiffness[j]
-            # on the pressure ramps at both ends the friction limit changes within a step
-            near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
-                         or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
-            n_sub = EDGE_SUBSTEPS if near_edge else 1
-            if recording:
-                used[j, w] = n_sub
-            h_sub = dt / n_sub
-            k_around = k_around_row[j]
-            k_across = k_across_row[j]
-            k_total = k_total_row[j]
-            around_x = 0.0
-            around_y = 0.0
-            across_x = 0.0
-            across_y = 0.0
-            have_neighbours = False
-            for sub in range(n_sub):
-                if recording:
-                    for t in range(N_TOTALS):
-                        record[w, j, sub, t] = 0.0
-                # the brush moves through the patch at the rolling speed within the step
-                x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
-                x = x_step + 0.5 * rolling_speed * h_sub
-                base_x = slip_x - yaw_rate * y
-                # footprint pressure and friction factor, linearly interpolated in the row
-                position = (x - grid_x0) / grid_dx
-                k_low = int(np.floor(position))
-                if k_low < 0 or k_low >= n_grid - 1:
-                    nominal = 0.0
-                    factor = 0.0
-                else:
-                    frac = position - k_low
-                    nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
-                                                + frac * pressure_grid[k_low + 1, j])
-                    factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
-                        k_low + 1, j]
-                if nominal <= 0.0:
-                    if flags[i, j] != OUT:
-                        energy = release_brush(kinematics, flags, pass_energy, i, j, k, mass[j],
-                                               base_x, slip_y + yaw_rate * x)
-                        if recording:
-                            record[w, j, sub, TOTAL_EXIT_ENERGY] = energy
-                        else:
+            i = theta_index[w]
+            x_end = x_position[w]
+            for j in range(n_y):
+                if part != 0:
+                    in_band = (trail_edge[j] - member_travel < member_x[w]
+                               < trail_edge[j] + band_width)
+                    if in_band != (part == 2):
+                        continue
+                if flags[i, j] == OUT and not (trail_edge[j] - travel < x_end
+                                               < lead_edge[j] + travel):
+                    # out of the patch, and every position of this step is beyond its ends
+                    continue
+                y = y_position[j]
+                k = stiffness[j]
+                # on the pressure ramps at both ends the friction limit changes within a step
+                near_edge = (trail_edge[j] - travel < x_end < trail_edge[j] + edge_band
+                             or lead_edge[j] - edge_band < x_end < lead_edge[j] + travel)
+                n_sub = EDGE_SUBSTEPS if near_edge else 1
+                h_sub = dt / n_sub
+                k_around = k_around_row[j]
+                k_across = k_across_row[j]
+                k_total = k_total_row[j]
+                around_x = 0.0
+                around_y = 0.0
+                across_x = 0.0
+                across_y = 0.0
+                have_neighbours = False
+                for sub in range(n_sub):
+                    # the brush moves through the patch at the rolling speed within the step
+                    x_step = x_end + rolling_speed * h_sub * (n_sub - 1 - sub)
+                    x = x_step + 0.5 * rolling_speed * h_sub
+                    base_x = slip_x - yaw_rate * y
+                    # footprint pressure and friction factor, linearly interpolated in the row
+                    position = (x - grid_x0) / grid_dx
+                    k_low = int(np.floor(position))
+                    if k_low < 0 or k_low >= n_grid - 1:
+                        nominal = 0.0
+                        factor = 0.0
+                    else:
+                        frac = position - k_low
+                        nominal = pressure_scale * ((1.0 - frac) * pressure_grid[k_low, j]
+                                                    + frac * pressure_grid[k_low + 1, j])
+                        factor = (1.0 - frac) * factor_grid[k_low, j] + frac * factor_grid[
+                            k_low + 1, j]
+                    if nominal <= 0.0:
+                        if flags[i, j] != OUT:
+                            energy = release_brush(kinematics, flags, pass_energy, i, j, k, mass[j],
+                                                   base_x, slip_y + yaw_rate * x)
                             released += energy
-                    continue
-                if coupled and not have_neighbours:
-                    # Jacobi on the predicted deflections of the neighbours; the window
-                    # is consecutive around the belt, so its neighbours around are w -/+ 1
-                    have_neighbours = True
-                    if j > 0:
-                        across_x += old[w, j - 1, 0]
-                        across_y += old[w, j - 1, 1]
-                    if j < n_y - 1:
-                        across_x += old[w, j + 1, 0]
-                        across_y += old[w, j + 1, 1]
-                    if w > 0:
-                        around_x += old[w - 1, j, 0]
-                        around_y += old[w - 1, j, 1]
-                    if w < n_w - 1:
-                        around_x += old[w + 1, j, 0]
-                        around_y += old[w + 1, j, 1]
-                normal_force = nominal * area[j] / land_ratio
-                base_y = slip_y + yaw_rate * x
-                flag = flags[i, j]
-                u_x = kinematics[i, j, UX]
-                u_y = kinematics[i, j, UY]
-                v_x = kinematics[i, j, VX]
-                v_y = kinematics[i, j, VY]
-                h = h_sub
-                if flag == OUT:
-                    # entered during this step: only the time since it crossed the edge counts
-                    if rolling_speed > 0.0:
-                        h = min(h_sub, max((lead_edge[j] - x_step) / rolling_speed, 0.0))
-                    elif rolling_speed < 0.0:
-                        h = min(h_sub, max((trail_edge[j] - x_step) / rolling_speed, 0.0))
-                    h = max(h, 1e-3 * h_sub)
-                    if h < h_sub:
-                        x = x_step + 0.5 * rolling_speed * h
-                        nominal, factor = row_values(pressure_grid, factor_grid, grid_x0,
-                                                     grid_dx, pressure_scale, x, j)
-                        if nominal <= 0.0:
-                            continue
-                        normal_force = nominal * area[j] / land_ratio
-                        base_y = slip_y + yaw_rate * x
-                    u_x = 0.0
-                    u_y = 0.0
-                    v_x = base_x
-                    v_y = base_y
-                    pass_energy[i, j] = 0.0
-                # return mapping: the force that keeps the tip stuck, then the friction disc
-                if h == dt:
-                    m_h = m_h_row[j]
-                    viscous = viscous_row[j]
-                else:
-                    m_h = mass[j] / h
-                    viscous = 0.5 * k_total * h + damping[j]
-                admittance = m_h + viscous
-                drive_x = (m_h * v_x - k_total * u_x + k_around * around_x
-                           + k_across * across_x + viscous * base_x)
-                drive_y = (m_h * v_y - k_total * u_y + k_around * around_y
-                           + k_across * across_y + viscous * base_y)
-                # stick test on squares: the root (and its latency before the branch) only
-                # for the sliding brushes
-                drive2 = drive_x * drive_x + drive_y * drive_y
-                limit = static_coefficient(friction_code, friction_params,
-                                           factor) * normal_force
-                sticks = drive2 <= limit * limit
-                drive = 0.0
-                if not sticks:
-                    # sliding, the inertia too goes by the trapezoidal rule: the step's
-                    # velocity is the mean of its start and end velocities
-                    drive_x += m_h * v_x
-                    drive_y += m_h * v_y
-                    admittance += m_h
-                    drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
-                if not sticks and n_sub == 1:
-                    # a whole step's slide: solved with the others after this loop
-                    slide_index[group, n_slide, 0] = i
-                    slide_index[group, n_slide, 1] = j
-                    slide_index[group, n_slide, 2] = w
-                    slide[group, S_FACTOR, n_slide] = factor
-                    slide[group, S_NORMAL, n_slide] = normal_force
-                    slide[group, S_ADMITTANCE, n_slide] = admittance
-                    slide[group, S_DRIVE, n_slide] = drive
-                    slide[group, S_GUESS, n_slide] = (np.sqrt(v_x * v_x + v_y * v_y)
-                                                      if flag == IN else 0.0)
-                    slide[group, S_DRIVE_X, n_slide] = drive_x
-                    slide[group, S_DRIVE_Y, n_slide] = drive_y
-                    slide[group, S_X, n_slide] = x
-                    slide[group, S_H, n_slide] = h
-                    slide[group, S_BASE_Y, n_slide] = base_y
-                    slide[group, S_VX, n_slide] = v_x
-                    slide[group, S_VY, n_slide] = v_y
-                    slide[group, S_UX, n_slide] = u_x
-                    slide[group, S_UY, n_slide] = u_y
-                    n_slide += 1
-                    continue
-                speed = 0.0
-                mu = 0.0
-                if not sticks:
-                    guess = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
-                    speed, mu = solve_sliding_speed(
-                        friction_code, friction_params, friction_table, peak_z, bell_width,
-                        factor, normal_force, admittance, drive, guess)
-                # the brush's new state, its wear and its terms of the totals
-                end_state, power, terms = close_brush(sticks, speed, mu, normal_force, drive_x,
-                                                      drive_y, drive, (u_x, u_y, v_x, v_y),
-                                                      base_x, base_y, h, x, y, mass[j],
-                                                      damping[j])
-                kinematics[i, j, UX], kinematics[i, j, UY] = end_state[0], end_state[1]
-                kinematics[i, j, VX], kinematics[i, j, VY] = end_state[2], end_state[3]
-                if flags[i, j] != IN:
-                    flags[i, j] = IN
-                pass_energy[i, j] += power * h
-                if power > 0.0:
-                    terms = with_wear(terms, wear_mass_increment(
-                        wear_code, wear_params, power, normal_force, area[j], width[j], speed,
-                        covered_row[j], pass_energy[i, j], rho, h))
-                wear_mass[i, j] += terms[TOTAL_WEAR_MASS]
-                if recording:
-                    for t in range(N_TOTALS):
-                        record[w, j, sub, t] = terms[t]
-                else:
+                        continue
+                    if coupled and not have_neighbours:
+                        # Jacobi on the predicted deflections of the neighbours; the window
+                        # is consecutive around the belt, so its neighbours around are w -/+ 1
+                        have_neighbours = True
+                        if j > 0:
+                            across_x += old[w, j - 1, 0]
+                            across_y += old[w, j - 1, 1]
+                        if j < n_y - 1:
+                            across_x += old[w, j + 1, 0]
+                            across_y += old[w, j + 1, 1]
+                        if w > 0:
+                            around_x += old[w - 1, j, 0]
+                            around_y += old[w - 1, j, 1]
+                        if w < n_w - 1:
+                            around_x += old[w + 1, j, 0]
+                            around_y += old[w + 1, j, 1]
+                    normal_force = nominal * area[j] / land_ratio
+                    base_y = slip_y + yaw_rate * x
+                    flag = flags[i, j]
+                    u_x = kinematics[i, j, UX]
+                    u_y = kinematics[i, j, UY]
+                    v_x = kinematics[i, j, VX]
+                    v_y = kinematics[i, j, VY]
+                    h = h_sub
+                    if flag == OUT:
+                        # entered during this step: only the time since it crossed the edge counts
+                        if rolling_speed > 0.0:
+                            h = min(h_sub, max((lead_edge[j] - x_step) / rolling_speed, 0.0))
+                        elif rolling_speed < 0.0:
+                            h = min(h_sub, max((trail_edge[j] - x_step) / rolling_speed, 0.0))
+                        h = max(h, 1e-3 * h_sub)
+                        if h < h_sub:
+                            x = x_step + 0.5 * rolling_speed * h
+                            nominal, factor = row_values(pressure_grid, factor_grid, grid_x0,
+                                                         grid_dx, pressure_scale, x, j)
+                            if nominal <= 0.0:
+                                continue
+                            normal_force = nominal * area[j] / land_ratio
+                            base_y = slip_y + yaw_rate * x
+                        u_x = 0.0
+                        u_y = 0.0
+                        v_x = base_x
+                        v_y = base_y
+                        pass_energy[i, j] = 0.0
+                    # return mapping: the force that keeps the tip stuck, then the friction disc
+                    if h == dt:
+                        m_h = m_h_row[j]
+                        viscous = viscous_row[j]
+                    else:
+                        m_h = mass[j] / h
+                        viscous = 0.5 * k_total * h + damping[j]
+                    admittance = m_h + viscous
+                    drive_x = (m_h * v_x - k_total * u_x + k_around * around_x
+                               + k_across * across_x + viscous * base_x)
+                    drive_y = (m_h * v_y - k_total * u_y + k_around * around_y
+                               + k_across * across_y + viscous * base_y)
+                    # stick test on squares: the root (and its latency before the branch) only
+                    # for the sliding brushes
+                    drive2 = drive_x * drive_x + drive_y * drive_y
+                    limit = static_coefficient(friction_code, friction_params,
+                                               factor) * normal_force
+                    sticks = drive2 <= limit * limit
+                    drive = 0.0
+                    if not sticks:
+                        # sliding, the inertia too goes by the trapezoidal rule: the step's
+                        # velocity is the mean of its start and end velocities
+                        drive_x += m_h * v_x
+                        drive_y += m_h * v_y
+                        admittance += m_h
+                        drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
+                    if not sticks and n_sub == 1:
+                        # a whole step's slide: solved with the others after this loop
+                        slide_index[group, n_slide, 0] = i
+                        slide_index[group, n_slide, 1] = j
+                        slide_index[group, n_slide, 2] = w
+                        slide[group, S_FACTOR, n_slide] = factor
+                        slide[group, S_NORMAL, n_slide] = normal_force
+                        slide[group, S_ADMITTANCE, n_slide] = admittance
+                        slide[group, S_DRIVE, n_slide] = drive
+                        slide[group, S_GUESS, n_slide] = (np.sqrt(v_x * v_x + v_y * v_y)
+                                                          if flag == IN else 0.0)
+                        slide[group, S_DRIVE_X, n_slide] = drive_x
+                        slide[group, S_DRIVE_Y, n_slide] = drive_y
+                        slide[group, S_X, n_slide] = x
+                        slide[group, S_H, n_slide] = h
+                        slide[group, S_BASE_Y, n_slide] = base_y
+                        slide[group, S_VX, n_slide] = v_x
+                        slide[group, S_VY, n_slide] = v_y
+                        slide[group, S_UX, n_slide] = u_x
+                        slide[group, S_UY, n_slide] = u_y
+                        n_slide += 1
+                        continue
+                    speed = 0.0
+                    mu = 0.0
+                    if not sticks:
+                        guess = np.sqrt(v_x * v_x + v_y * v_y) if flag == IN else 0.0
+                        speed, mu = solve_sliding_speed(
+                            friction_code, friction_params, friction_table, peak_z, bell_width,
+                            factor, normal_force, admittance, drive, guess)
+                    # the brush's new state, its wear and its terms of the totals
+                    end_state, power, terms = close_brush(sticks, speed, mu, normal_force, drive_x,
+                                                          drive_y, drive, (u_x, u_y, v_x, v_y),
+                                                          base_x, base_y, h, x, y, mass[j],
+                                                          damping[j])
+                    kinematics[i, j, UX], kinematics[i, j, UY] = end_state[0], end_state[1]
+                    kinematics[i, j, VX], kinematics[i, j, VY] = end_state[2], end_state[3]
+                    if flags[i, j] != IN:
+                        flags[i, j] = IN
+                    pass_energy[i, j] += power * h
+                    if power > 0.0:
+                        terms = with_wear(terms, wear_mass_increment(
+                            wear_code, wear_params, power, normal_force, area[j], width[j], speed,
+                            covered_row[j], pass_energy[i, j], rho, h))
+                    wear_mass[i, j] += terms[TOTAL_WEAR_MASS]
                     sums = add_terms(sums, terms)
+        for t in range(N_TOTALS):
+            block_sums[block, t] = sums[t]
+        block_sums[block, TOTAL_EXIT_ENERGY] = released
     solve_sliding_batch(friction_code, friction_params, friction_table, peak_z,
                         bell_width, n_slide, slide[group], solve_work[group],
                         pending[group])
@@ -534,11 +593,9 @@ def advance_rows(group, n_groups, state, window, footprint, edge_band, brushes, 
                 wear_code, wear_params, power, normal_force, area[j], width[j], speed,
                 covered_row[j], pass_energy[i, j], rho, h))
         wear_mass[i, j] += terms[TOTAL_WEAR_MASS]
-        if recording:
-            slid[j, w] = 1
-            for t in range(N_TOTALS):
-                record[w, j, EDGE_SUBSTEPS, t] = terms[t]
-        else:
-            sums = add_terms(sums, terms)
-    if not recording:
-        write_totals(sums, released, dt, totals)
+        # into its block's sums, after the block's other brushes and its earlier slides (the
+        # exit energy's slot holds the energy released)
+        block = w // COLUMNS_PER_BLOCK
+        for t in range(N_TOTALS):
+            if t != TOTAL_EXIT_ENERGY:
+                block_sums[block, t] += terms[t]

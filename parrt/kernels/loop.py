@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from parrt.kernels.brush import layer_step, layer_work
-from parrt.kernels.brush_rows import layer_pool, layer_rows, layer_sum
+from parrt.kernels.brush import combine_blocks, layer_step, layer_work
+from parrt.kernels.brush_rows import layer_blocks
 from parrt.kernels.layout import (
     N_STRUCTURE,
     N_TOTALS,
@@ -236,7 +236,7 @@ def advance_tyre(n_steps, dt, rotation, kinematics, flags, pass_energy, wear_mas
     laws = (friction_code, friction_params, friction_table, wear_code, wear_params, rho,
             land_ratio)
     scratch = (old, old_rest, x_sub, x_mid, band_totals)
-    work = layer_work(n_w, n_y)
+    work = layer_work(n_w, n_y, 1)
     for step in range(n_steps):
         ring_spin = hub_spin + (0.0 if rigid else velocity[RING_TORSION])
         rotation[0] += ring_spin * dt
@@ -310,20 +310,21 @@ def threads_work(n_theta, n_y, window_half_length, rolling_radius, n_threads):
     Returns
     -------
     tuple
-        ``(sync, theta_index, x_position, old, motion, pool, x_sub, old_rest, rest_pool)``:
-        the barrier's counters (:func:`~parrt.kernels.sync.barrier`), the window, the
-        neighbours' predicted deflections, the step's ``(slip_x, slip_y, yaw_rate,
-        rolling_speed, travel)`` and the brush layer's records
-        (:func:`~parrt.kernels.brush_rows.layer_pool`); with the trailing band sub-stepped, the
-        window's positions at a sub-step's end, the deflections the rest of the patch sees and
-        its records (:func:`band_step`).
+        ``(sync, theta_index, x_position, old, motion, work, x_sub, old_rest, rest_work)``:
+        the barrier's counters and the blocks taken (:func:`~parrt.kernels.sync.barrier`,
+        :func:`~parrt.kernels.brush_rows.layer_blocks`), the window, the neighbours'
+        predicted deflections, the step's ``(slip_x, slip_y, yaw_rate, rolling_speed,
+        travel)`` and the brush layer's work (:func:`~parrt.kernels.brush.layer_work`, a slot
+        per thread); with the trailing band sub-stepped, the window's positions at a
+        sub-step's end, the deflections the rest of the patch sees and its work
+        (:func:`band_step`).
     """
     pitch_angle = 2.0 * np.pi / n_theta
     half_count = int(np.ceil(window_half_length / (rolling_radius * pitch_angle))) + 1
     n_w = 2 * half_count + 1
-    return (np.zeros(2, dtype=np.int64), np.zeros(n_w, dtype=np.int64), np.zeros(n_w),
-            np.zeros((n_w, n_y, 2)), np.zeros(5), layer_pool(n_w, n_y, n_threads),
-            np.zeros(n_w), np.zeros((n_w, n_y, 2)), layer_pool(n_w, n_y, n_threads))
+    return (np.zeros(3, dtype=np.int64), np.zeros(n_w, dtype=np.int64), np.zeros(n_w),
+            np.zeros((n_w, n_y, 2)), np.zeros(5), layer_work(n_w, n_y, n_threads),
+            np.zeros(n_w), np.zeros((n_w, n_y, 2)), layer_work(n_w, n_y, n_threads))
 
 
 @njit(cache=True, error_model="numpy", nogil=True)
@@ -342,9 +343,9 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
 
     Each step thread 0 moves the belt, places the window and predicts the neighbours'
     deflections; at a :func:`~parrt.kernels.sync.barrier` every thread advances its group of
-    rows (:func:`~parrt.kernels.brush_rows.layer_rows`, block ``rank`` of consecutive rows);
-    at a second, thread 0 sums the totals in the one-thread order
-    (:func:`~parrt.kernels.brush_rows.layer_sum`) and steps the structure, the others already
+    rows (:func:`~parrt.kernels.brush_rows.layer_blocks`, blocks of the window taken as they come);
+    at a second, thread 0 adds the blocks' sums in block order
+    (:func:`~parrt.kernels.brush.combine_blocks`) and steps the structure, the others already
     waiting for the next step. With the trailing band sub-stepped (``band_substeps`` > 1 and
     coupled brushes) the sequence is :func:`band_step`'s, each of its brush layers shared
     the same way (two barriers a sub-step). Runs without the GIL, from as
@@ -371,7 +372,8 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
     damping_matrix, effective_inverse, totals_record, state_record
         As of :func:`advance_tyre`; written by thread 0.
     """
-    sync, theta_index, x_position, old, motion_box, pool, x_sub, old_rest, rest_pool = shared
+    sync, theta_index, x_position, old, motion_box, work, x_sub, old_rest, rest_work = shared
+    phase = 0  # the brush layers this thread has taken part in (layer_blocks)
     n_theta = kinematics.shape[0]
     pitch_angle = 2.0 * np.pi / n_theta
     half_count = int(np.ceil(window_half_length / (rolling_radius * pitch_angle))) + 1
@@ -451,31 +453,33 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
                                          (sub + 0.5) * h, x_position, trail_edge,
                                          member_travel, band_width, True)
                 barrier(sync, n_threads)
-                layer_rows(rank, n_threads, state, sub_window, footprint, 0.0, brushes, motion,
-                           h, laws, old, pool, 2, member)
+                layer_blocks(rank, n_threads, sync, phase, state, sub_window, footprint, 0.0,
+                             brushes, motion, h, laws, old, work, 2, member)
+                phase += 1
                 barrier(sync, n_threads)
                 if rank == 0:
                     # the others go on to the sub-step's prediction or the rest of the patch,
-                    # which records into rest_pool: this pool is thread 0's until then
-                    layer_sum(pool, h, totals)
+                    # which sums into rest_work: these block sums are thread 0's until then
+                    combine_blocks(work[4], h, totals)
                     for t in range(N_TOTALS):
                         if t in (TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS):
                             band_totals[t] += totals[t]
                         else:
                             band_totals[t] += totals[t] / band_substeps
-            layer_rows(rank, n_threads, state, window, footprint, edge_band, brushes, motion,
-                       dt, laws, old_rest, rest_pool, 1, member)
+            layer_blocks(rank, n_threads, sync, phase, state, window, footprint, edge_band,
+                         brushes, motion, dt, laws, old_rest, rest_work, 1, member)
         else:
-            layer_rows(rank, n_threads, state, window, footprint, edge_band, brushes, motion,
-                       dt, laws, old, pool, 0, band)
+            layer_blocks(rank, n_threads, sync, phase, state, window, footprint, edge_band,
+                         brushes, motion, dt, laws, old, work, 0, band)
+        phase += 1
         barrier(sync, n_threads)
         if rank == 0:
             if banded:
-                layer_sum(rest_pool, dt, totals)
+                combine_blocks(rest_work[4], dt, totals)
                 for t in range(N_TOTALS):
                     totals[t] += band_totals[t]
             else:
-                layer_sum(pool, dt, totals)
+                combine_blocks(work[4], dt, totals)
             for t in range(N_TOTALS):
                 totals_record[step, t] = totals[t]
             if not rigid:

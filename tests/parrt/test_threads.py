@@ -1,13 +1,15 @@
 """The brush layer shared among threads gives the one-thread result to the last bit.
 
 Within a step each brush reads its own state and its neighbours' deflections predicted before
-the step, and writes only its own state; the threaded loop
-(:func:`parrt.kernels.advance_tyre_rank`, run by :func:`parrt.stepper.run_threads`) gives
-each thread a block of consecutive rows and sums the totals afterwards in the one-thread
-kernel's order. Floating-point addition is not associative, so any other order (per-thread
-partial sums, say) would differ in the last bits: the tests below ask for equal bits, not
-closeness, on every array the time loop writes, and the threaded loop against the numpy twin
-as the one-thread kernel is.
+the step, and writes only its own state; the brush layer's totals are sums over blocks of the
+patch window
+added in block order (:func:`parrt.kernels.combine_blocks`), and the threaded loop
+(:func:`parrt.kernels.advance_tyre_rank`, run by :func:`parrt.stepper.run_threads`) lets each
+thread take blocks as they come, so which thread advanced a block differs from run to run.
+Floating-point addition is not associative, so any other order (per-thread partial sums, say)
+would differ in the last bits: the tests below ask for equal bits, not closeness, on every
+array the time loop writes, with more threads than cores too (a thread that waits for its core
+takes fewer blocks), and the threaded loop against the numpy twin as the one-thread kernel is.
 """
 
 from __future__ import annotations
