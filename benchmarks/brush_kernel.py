@@ -142,7 +142,7 @@ def main() -> None:
     rtf_pair = 2.0 * args.simulated / statistics.median(pair_walls)
     pair_efficiency = rtf_pair / (rtf * 2.0)
     # where a threaded run loses against one thread: the threads' own path on one thread
-    # (records and their ordered sum, no second thread) and the barrier alone
+    # (the blocks taken from the shared counter, no second thread) and the barrier alone
     rank_walls = [measure(model, condition, args.simulated, kernel=_rank_path_one_thread)[1]
                   for _ in range(args.repeats)]
     rtf_rank = args.simulated / statistics.median(rank_walls)
