@@ -20,6 +20,7 @@ chain on the same inputs and compares the two.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -172,9 +173,9 @@ class BrushTyres:
         Hand the vehicle each tyre's ``dFx/d omega`` for a linearly implicit spin update
         (:meth:`WheelTyre.spin_slope`); ``False``: explicit.
     threads
-        Threads the four tyres of a step are shared among (wheel ``i`` on thread ``i mod
-        threads``): each tyre's step is its own, so the result is the one-thread result to the
-        bit; the brush kernel runs without the GIL, the Python between them does not.
+        Threads the four tyres of a step are shared among (each thread takes the next wheel
+        not yet taken): each tyre's step is its own, so the result is the one-thread result
+        to the bit; the brush kernel runs without the GIL, the Python between them does not.
     """
 
     tyre: TyreParameters
@@ -221,14 +222,19 @@ class BrushTyres:
             for i in range(len(inputs)):
                 self._step_wheel(i, inputs[i], dt, forces, spin_slope)
         else:
-            def share(rank: int) -> None:
-                for i in range(rank, len(inputs), self.threads):
+            # each thread takes the next wheel not yet taken (next() on a count is atomic
+            # under the GIL): a thread whose tyres step slower, or whose core is slower,
+            # takes fewer
+            claims = itertools.count()
+
+            def share() -> None:
+                while (i := next(claims)) < len(inputs):
                     self._step_wheel(i, inputs[i], dt, forces, spin_slope)
 
-            others = [self._executor.submit(share, rank) for rank in range(1, self.threads)]
+            others = [self._executor.submit(share) for _ in range(1, self.threads)]
             errors = []
             try:
-                share(0)
+                share()
             except TyreBlowUpError as error:
                 errors.append(error)
             for other in others:
