@@ -260,7 +260,6 @@ def simulate_history_quasi_steady(model: TyreModel, history, *, chunk: float = 2
     from parrt.simulate import (
         ANGLE_CORRECTION_LIMIT,
         TRACKING_TIME,
-        _interpolate,
         advance_chunk,
         history_dataset,
         slip_stiffness_estimate,
@@ -272,6 +271,10 @@ def simulate_history_quasi_steady(model: TyreModel, history, *, chunk: float = 2
     edges = np.linspace(start, end, n_chunks + 1)
     centres = 0.5 * (edges[1:] + edges[:-1])
     inputs_all = chunk_inputs(history, centres)
+    # every input of a chunk, the forces too where the history has them: interpolated once
+    # for the lap (the same values as at each chunk's middle, one call per chunk costs more)
+    held = {**inputs_all, **{name: np.interp(centres, history.time, getattr(history, name))
+                             for name in ("fx", "fy") if getattr(history, name) is not None}}
     means = np.zeros((n_chunks, N_TOTALS))
     extra = np.zeros((n_chunks, 2))
     row_rates = np.zeros((n_chunks, state.wear_mass.shape[1]))
@@ -326,7 +329,7 @@ def simulate_history_quasi_steady(model: TyreModel, history, *, chunk: float = 2
                 k += skip
                 continue
         t0, t1 = edges[k], edges[k + 1]
-        inputs = _interpolate(history, 0.5 * (t0 + t1))
+        inputs = {name: float(values[k]) for name, values in held.items()}
         if inputs["fz"] <= 0.0:
             if pending is not None:
                 _fill_span(pending, last, centres, edges, means, extra, row_rates, state)
