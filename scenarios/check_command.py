@@ -18,9 +18,9 @@ from scenarios.schema import DriveInputs
 from toolbox.inputs import load_yaml
 
 #: Core-seconds of one test-rig characterisation of a new tyre at the reference grid (5 mm x
-#: 20 rows): 22.4 s in one process (benchmarks/table_cost.py), 28 s in the sweep case of
+#: 20 rows): 23.7 s in one process (benchmarks/table_cost.py), 26 s in the sweep case of
 #: benchmarks/chain_cost.py.
-RIG_CORE_SECONDS = 25.0
+RIG_CORE_SECONDS = 24.0
 #: Share of a characterisation its step responses take (the relaxation lengths, all that
 #: runs for a tyre whose steady forces are cached): 0.6 of 22.4 core-seconds.
 RELAXATION_SHARE = 0.03
@@ -29,11 +29,12 @@ VEHICLE_REAL_TIME_FACTOR = 150.0
 #: Real-time factor of one brush tyre at the reference grid at 3 deg, one core
 #: (benchmarks/brush_kernel.py: 2.10); gentler driving runs faster.
 BRUSH_REAL_TIME_FACTOR = 2.0
-#: The same with the quasi-steady contact on the ideal track (the sweep case of
-#: benchmarks/chain_cost.py: four wheels of a 74 s lap in 57 core-seconds).
-QUASI_STEADY_REAL_TIME_FACTOR = 5.0
-#: Coupled mode runs the four brush tyres inside the car's loop on one core (docs/vehicle.md).
-COUPLED_REAL_TIME_FACTOR = 0.25
+#: The same with the quasi-steady contact on the ideal track (benchmarks/brush_stage.py: four
+#: wheels of a 74 s lap in 48 core-seconds).
+QUASI_STEADY_REAL_TIME_FACTOR = 6.0
+#: Coupled mode runs the four brush tyres inside the car's loop, one core (docs/vehicle.md,
+#: Speed: 0.60 over the ideal track's lap).
+COUPLED_REAL_TIME_FACTOR = 0.6
 _REFERENCE_BRUSHES = 398 * 20  # brushes of the reference grid
 
 
