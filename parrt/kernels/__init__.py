@@ -15,7 +15,7 @@ difference of nearly equal numbers.
   release, its end velocity);
 * :mod:`~parrt.kernels.brush_update`: one brush's update over a step or sub-step;
 * :mod:`~parrt.kernels.brush`: one step of the brush layer on one thread;
-* :mod:`~parrt.kernels.brush_rows`: the same step shared among threads (blocks of the
+* :mod:`~parrt.kernels.brush_threads`: the same step shared among threads (blocks of the
   window taken as they come);
 * :mod:`~parrt.kernels.structure`: the ring and plate's Newmark step;
 * :mod:`~parrt.kernels.loop`: the time loop on imposed hub motion, on one thread or shared
@@ -42,7 +42,7 @@ from parrt.kernels.brush import (
     layer_step,
     layer_work,
 )
-from parrt.kernels.brush_rows import layer_blocks
+from parrt.kernels.brush_threads import layer_blocks
 from parrt.kernels.friction import (
     COULOMB,
     HUEMER,

@@ -1,10 +1,10 @@
 """numba kernels of the brush layer: one step of the brushes in the patch window.
 
-The brush update is written once, in :func:`advance_rows`, which advances blocks of
+The brush update is written once, in :func:`advance_blocks`, which advances blocks of
 :data:`COLUMNS_PER_BLOCK` columns of the patch window and sums their terms of the step's totals
 block by block. The totals are the blocks' sums added in block order (:func:`combine_blocks`),
 whether one thread advances every block (:func:`layer_step`) or several threads share them
-(:func:`parrt.kernels.brush_rows.layer_blocks`): the same sums to the bit, whoever did a block.
+(:func:`parrt.kernels.brush_threads.layer_blocks`): the same sums to the bit, whoever did a block.
 Conventions: ISO 8855 axes at the contact centre (x forward, y left, z up); forces are those of
 the road on the tyre; SI units throughout. Twin: ``tests/reference/brush_numpy.py``.
 """
@@ -59,7 +59,7 @@ from parrt.kernels.solve import solve_sliding_batch, solve_sliding_speed
 from parrt.kernels.sync import atomic_add
 from parrt.kernels.wear import wear_mass_increment
 
-__all__ = ["CLAIM_SLOT", "EDGE_SUBSTEPS", "COLUMNS_PER_BLOCK", "advance_rows", "block_count",
+__all__ = ["CLAIM_SLOT", "EDGE_SUBSTEPS", "COLUMNS_PER_BLOCK", "advance_blocks", "block_count",
            "brush_layer_step", "combine_blocks", "layer_step", "layer_work"]
 
 # the slot of a counter array that counts the blocks of the window taken (by the threads of a step:
@@ -203,7 +203,7 @@ def brush_layer_step(kinematics, flags, pass_energy, wear_mass, theta_index, x_p
 
 @njit(cache=True, error_model="numpy")
 def layer_work(n_w, n_y, n_slots):
-    """Work arrays of :func:`advance_rows` for a window of ``n_w`` by ``n_y`` brushes,
+    """Work arrays of :func:`advance_blocks` for a window of ``n_w`` by ``n_y`` brushes,
     advanced by ``n_slots`` threads at once.
 
     Parameters
@@ -239,7 +239,7 @@ def combine_blocks(block_sums, dt, totals):
     Parameters
     ----------
     block_sums : float64[n_blocks, N_TOTALS]
-        :func:`advance_rows`'s sums of each block.
+        :func:`advance_blocks`'s sums of each block.
     dt : float
         Step [s].
     totals : float64[N_TOTALS]
@@ -308,14 +308,14 @@ def layer_step(state, window, footprint, edge_band, brushes, motion, dt, laws, o
     # ``part + 0``: an int, not the caller's literal 0, 1 or 2, so that the brush update is
     # compiled once for the three parts (each literal compiled all of it anew: 10-14 s of a
     # cold start each), the part a branch at run time
-    advance_rows(claims, 0, 0, state, window, footprint, edge_band, brushes, motion, dt, laws,
+    advance_blocks(claims, 0, 0, state, window, footprint, edge_band, brushes, motion, dt, laws,
                  old, work, part + 0, band,
                  row_constants(brushes, footprint[7], motion[4], dt, state[0].shape[1]))
     combine_blocks(work[4], dt, totals)
 
 
 @njit(cache=True, error_model="numpy")
-def advance_rows(claims, claim_base, slot, state, window, footprint, edge_band, brushes, motion,
+def advance_blocks(claims, claim_base, slot, state, window, footprint, edge_band, brushes, motion,
                  dt, laws, old, work, part, band, row_terms):
     """Advance the brushes of the blocks of the window this thread takes by one step, as
     :func:`brush_layer_step` documents, and write the sums of each block's terms of the totals
@@ -326,7 +326,7 @@ def advance_rows(claims, claim_base, slot, state, window, footprint, edge_band, 
     counter ``claims[CLAIM_SLOT]`` until it passes the last, all in turn on one thread. Within
     a step every brush reads only its own state and the neighbours' predicted deflections in
     ``old`` (written before the step), and writes only its own state: blocks are independent,
-    and threads may each advance theirs at once (:func:`parrt.kernels.brush_rows.layer_blocks`),
+    and threads may each advance theirs at once (:func:`parrt.kernels.brush_threads.layer_blocks`),
     in the slides' slot ``slot`` of ``work``. The thread's whole steps' slides are solved
     together once its blocks are done (the batch solve is per brush, whatever the batch), each
     added to its block's sums after the block's other brushes and in the order they were met:
@@ -370,7 +370,6 @@ def advance_rows(claims, claim_base, slot, state, window, footprint, edge_band, 
     friction_code, friction_params, friction_table, wear_code, wear_params, rho, land_ratio = laws
     slide_index, slide, solve_work, pending = work[0], work[1], work[2], work[3]
     block_sums = work[4]
-    group = slot  # the slides' slot
     member_x, member_travel, band_width = band
     n_y = kinematics.shape[1]
     n_w = theta_index.shape[0]
@@ -519,24 +518,24 @@ def advance_rows(claims, claim_base, slot, state, window, footprint, edge_band, 
                         drive = np.sqrt(drive_x * drive_x + drive_y * drive_y)
                     if not sticks and n_sub == 1:
                         # a whole step's slide: solved with the others after this loop
-                        slide_index[group, n_slide, 0] = i
-                        slide_index[group, n_slide, 1] = j
-                        slide_index[group, n_slide, 2] = w
-                        slide[group, S_FACTOR, n_slide] = factor
-                        slide[group, S_NORMAL, n_slide] = normal_force
-                        slide[group, S_ADMITTANCE, n_slide] = admittance
-                        slide[group, S_DRIVE, n_slide] = drive
-                        slide[group, S_GUESS, n_slide] = (np.sqrt(v_x * v_x + v_y * v_y)
+                        slide_index[slot, n_slide, 0] = i
+                        slide_index[slot, n_slide, 1] = j
+                        slide_index[slot, n_slide, 2] = w
+                        slide[slot, S_FACTOR, n_slide] = factor
+                        slide[slot, S_NORMAL, n_slide] = normal_force
+                        slide[slot, S_ADMITTANCE, n_slide] = admittance
+                        slide[slot, S_DRIVE, n_slide] = drive
+                        slide[slot, S_GUESS, n_slide] = (np.sqrt(v_x * v_x + v_y * v_y)
                                                           if flag == IN else 0.0)
-                        slide[group, S_DRIVE_X, n_slide] = drive_x
-                        slide[group, S_DRIVE_Y, n_slide] = drive_y
-                        slide[group, S_X, n_slide] = x
-                        slide[group, S_H, n_slide] = h
-                        slide[group, S_BASE_Y, n_slide] = base_y
-                        slide[group, S_VX, n_slide] = v_x
-                        slide[group, S_VY, n_slide] = v_y
-                        slide[group, S_UX, n_slide] = u_x
-                        slide[group, S_UY, n_slide] = u_y
+                        slide[slot, S_DRIVE_X, n_slide] = drive_x
+                        slide[slot, S_DRIVE_Y, n_slide] = drive_y
+                        slide[slot, S_X, n_slide] = x
+                        slide[slot, S_H, n_slide] = h
+                        slide[slot, S_BASE_Y, n_slide] = base_y
+                        slide[slot, S_VX, n_slide] = v_x
+                        slide[slot, S_VY, n_slide] = v_y
+                        slide[slot, S_UX, n_slide] = u_x
+                        slide[slot, S_UY, n_slide] = u_y
                         n_slide += 1
                         continue
                     speed = 0.0
@@ -566,22 +565,22 @@ def advance_rows(claims, claim_base, slot, state, window, footprint, edge_band, 
             block_sums[block, t] = sums[t]
         block_sums[block, TOTAL_EXIT_ENERGY] = released
     solve_sliding_batch(friction_code, friction_params, friction_table, peak_z,
-                        bell_width, n_slide, slide[group], solve_work[group],
-                        pending[group])
+                        bell_width, n_slide, slide[slot], solve_work[slot],
+                        pending[slot])
     # the whole steps' slides closed, by the same arithmetic as the brushes above
     for b in range(n_slide):
-        i = slide_index[group, b, 0]
-        j = slide_index[group, b, 1]
-        w = slide_index[group, b, 2]
-        speed = solve_work[group, W_SPEED, b]
-        normal_force = slide[group, S_NORMAL, b]
-        h = slide[group, S_H, b]
+        i = slide_index[slot, b, 0]
+        j = slide_index[slot, b, 1]
+        w = slide_index[slot, b, 2]
+        speed = solve_work[slot, W_SPEED, b]
+        normal_force = slide[slot, S_NORMAL, b]
+        h = slide[slot, S_H, b]
         end_state, power, terms = close_brush(
-            False, speed, solve_work[group, W_MU, b], normal_force, slide[group, S_DRIVE_X, b],
-            slide[group, S_DRIVE_Y, b], slide[group, S_DRIVE, b],
-            (slide[group, S_UX, b], slide[group, S_UY, b], slide[group, S_VX, b],
-             slide[group, S_VY, b]), slip_x - yaw_rate * y_position[j],
-            slide[group, S_BASE_Y, b], h, slide[group, S_X, b], y_position[j], mass[j],
+            False, speed, solve_work[slot, W_MU, b], normal_force, slide[slot, S_DRIVE_X, b],
+            slide[slot, S_DRIVE_Y, b], slide[slot, S_DRIVE, b],
+            (slide[slot, S_UX, b], slide[slot, S_UY, b], slide[slot, S_VX, b],
+             slide[slot, S_VY, b]), slip_x - yaw_rate * y_position[j],
+            slide[slot, S_BASE_Y, b], h, slide[slot, S_X, b], y_position[j], mass[j],
             damping[j])
         kinematics[i, j, UX], kinematics[i, j, UY] = end_state[0], end_state[1]
         kinematics[i, j, VX], kinematics[i, j, VY] = end_state[2], end_state[3]

@@ -1,7 +1,8 @@
 """numba kernels of one brush's update over a step: the per-row constants of the implicit
 update, and the arithmetic that closes a brush once its stick/slip state and sliding speed are
 known (its new state and its terms of the step's totals), shared by the brushes closed within
-the window loop and those closed after the batch solve of :func:`parrt.kernels.brush.advance_rows`.
+the window loop and those closed after the batch solve of
+:func:`parrt.kernels.brush.advance_blocks`.
 
 The per-brush functions take and return scalars only and are inlined by numba
 (``inline="always"``): an array argument costs a reference count at every call, which at

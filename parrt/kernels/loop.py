@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from parrt.kernels.brush import combine_blocks, layer_step, layer_work
-from parrt.kernels.brush_rows import layer_blocks
+from parrt.kernels.brush_threads import layer_blocks
 from parrt.kernels.layout import (
     N_STRUCTURE,
     N_TOTALS,
@@ -312,7 +312,7 @@ def threads_work(n_theta, n_y, window_half_length, rolling_radius, n_threads):
     tuple
         ``(sync, theta_index, x_position, old, motion, work, x_sub, old_rest, rest_work)``:
         the barrier's counters and the blocks taken (:func:`~parrt.kernels.sync.barrier`,
-        :func:`~parrt.kernels.brush_rows.layer_blocks`), the window, the neighbours'
+        :func:`~parrt.kernels.brush_threads.layer_blocks`), the window, the neighbours'
         predicted deflections, the step's ``(slip_x, slip_y, yaw_rate, rolling_speed,
         travel)`` and the brush layer's work (:func:`~parrt.kernels.brush.layer_work`, a slot
         per thread); with the trailing band sub-stepped, the window's positions at a
@@ -342,8 +342,8 @@ def advance_tyre_rank(rank, n_threads, shared, n_steps, dt, rotation, kinematics
     on one thread, to the bit.
 
     Each step thread 0 moves the belt, places the window and predicts the neighbours'
-    deflections; at a :func:`~parrt.kernels.sync.barrier` every thread advances its group of
-    rows (:func:`~parrt.kernels.brush_rows.layer_blocks`, blocks of the window taken as they come);
+    deflections; at a :func:`~parrt.kernels.sync.barrier` every thread advances the blocks of
+    the window it takes as they come (:func:`~parrt.kernels.brush_threads.layer_blocks`);
     at a second, thread 0 adds the blocks' sums in block order
     (:func:`~parrt.kernels.brush.combine_blocks`) and steps the structure, the others already
     waiting for the next step. With the trailing band sub-stepped (``band_substeps`` > 1 and

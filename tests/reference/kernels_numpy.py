@@ -12,7 +12,7 @@ the kernels in ``tests/parrt/test_kernel_twins_*.py``. One twin module per kerne
   :mod:`tests.reference.neighbours_numpy`;
 * a brush at the patch (:mod:`parrt.kernels.patch`): :mod:`tests.reference.patch_numpy`;
 * the brush layer (:mod:`parrt.kernels.brush`, its per-brush arithmetic
-  :mod:`parrt.kernels.brush_update` and its threaded share :mod:`parrt.kernels.brush_rows`):
+  :mod:`parrt.kernels.brush_update` and its threaded share :mod:`parrt.kernels.brush_threads`):
   :mod:`tests.reference.brush_numpy` (the threaded layer is also compared with the one-thread
   layer bit by bit, ``tests/parrt/test_threads.py``);
 * the Newmark step (:mod:`parrt.kernels.structure`): :mod:`tests.reference.structure_numpy`;

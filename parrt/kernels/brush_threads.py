@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from parrt.kernels.brush import advance_rows
+from parrt.kernels.brush import advance_blocks
 from parrt.kernels.brush_update import row_constants
 
 
@@ -24,7 +24,7 @@ def layer_blocks(rank, n_threads, sync, phase, state, window, footprint, edge_ba
                  motion, dt, laws, old, work, part, band):
     """This thread's part of one brush layer (:func:`~parrt.kernels.brush.layer_step`'s
     blocks, without their sum): blocks taken from the shared counter
-    (:func:`~parrt.kernels.brush.advance_rows`) until none is left.
+    (:func:`~parrt.kernels.brush.advance_blocks`) until none is left.
 
     Every thread of the step calls this once per layer, in the same order, between two
     barriers: the counter then rises by the blocks and one overshoot per thread each layer,
@@ -62,6 +62,6 @@ def layer_blocks(rank, n_threads, sync, phase, state, window, footprint, edge_ba
     """
     n_blocks = work[4].shape[0]
     # ``part + 0``: one compilation for the three parts (see layer_step)
-    advance_rows(sync, phase * (n_blocks + n_threads), rank, state, window, footprint,
+    advance_blocks(sync, phase * (n_blocks + n_threads), rank, state, window, footprint,
                  edge_band, brushes, motion, dt, laws, old, work, part + 0, band,
                  row_constants(brushes, footprint[7], motion[4], dt, state[0].shape[1]))
