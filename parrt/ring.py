@@ -65,6 +65,22 @@ class Structure:
         return np.linalg.solve(self.stiffness, force)
 
 
+def residual_load_factor(fz: float, reference_load: float, load_exponent: float) -> float:
+    """Factor on the residual elements at load ``fz`` [N]: ``(Fz/Fz_ref)**load_exponent``, the
+    load kept above a thousandth of the reference [-].
+
+    Parameters
+    ----------
+    fz
+        Vertical load [N].
+    reference_load
+        The reference load [N].
+    load_exponent
+        The tyre's ``load_exponent`` [-].
+    """
+    return (max(fz, 1e-3 * reference_load) / reference_load) ** load_exponent
+
+
 def scaled_elements(tyre: TyreParameters, fz: float) -> dict[str, float]:
     """Sidewall and residual stiffness/damping at load ``fz`` [N] and the tyre's inflation.
 
@@ -80,8 +96,7 @@ def scaled_elements(tyre: TyreParameters, fz: float) -> dict[str, float]:
     """
     v = tyre.values
     pressure_factor = (v["inflation_pressure"] / v["reference_pressure"]) ** v["pressure_exponent"]
-    load_ratio = max(fz, 1e-3 * v["reference_load"]) / v["reference_load"]
-    load_factor = load_ratio ** v["load_exponent"]
+    load_factor = residual_load_factor(fz, v["reference_load"], v["load_exponent"])
     out = {}
     for name in ("K_sx", "K_sy", "K_sz", "K_sc", "K_st", "K_sw",
                  "R_sx", "R_sy", "R_sz", "R_sc", "R_st", "R_sw"):
@@ -156,8 +171,7 @@ class StructureBasis:
         spin
             Ring spin rate about +y [rad/s], for the gyroscopic terms.
         """
-        load_ratio = max(fz, 1e-3 * self.reference_load) / self.reference_load
-        load_factor = load_ratio ** self.load_exponent
+        load_factor = residual_load_factor(fz, self.reference_load, self.load_exponent)
         k_rx, k_rt = (k * load_factor for k in self.residual_stiffness)
         r_rx, r_rt, r_rz, r_rc = (r * load_factor for r in self.residual_damping)
         longitudinal, lateral, yaw = self.directions
