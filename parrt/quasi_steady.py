@@ -63,21 +63,6 @@ MAX_TRACKING_GAIN = 0.5  # the force tracking closes at most this share of its e
 DEFAULT_INTERVAL = 0.032  # s: the longest span of chunks skipped between two transient runs
 
 
-def chunk_inputs(history, centres: np.ndarray) -> dict[str, np.ndarray]:
-    """The history's inputs at the chunk centres (linear interpolation).
-
-    Parameters
-    ----------
-    history
-        The wheel's hub history (:class:`parrt.simulate.HubHistory`-like: ``time`` [s] and
-        ``speed`` [m/s], ``slip_angle`` [rad], ``slip_ratio`` [-], ``camber`` [rad], ``fz`` [N]).
-    centres
-        Chunk centre times [s].
-    """
-    return {name: np.interp(centres, history.time, getattr(history, name))
-            for name in ("speed", "slip_angle", "slip_ratio", "camber", "fz")}
-
-
 def longest_skip(inputs: dict[str, np.ndarray], window: int, n_chunks: int,
                  max_skip: int, lead: int) -> int:
     """How many chunks after ``window`` may be skipped (0: none): at most ``max_skip``, at
@@ -89,7 +74,7 @@ def longest_skip(inputs: dict[str, np.ndarray], window: int, n_chunks: int,
     Parameters
     ----------
     inputs
-        :func:`chunk_inputs`.
+        :func:`parrt.simulate.chunk_inputs` of the lap.
     window
         Index of the transient chunk before the span.
     n_chunks
@@ -261,6 +246,8 @@ def simulate_history_quasi_steady(model: TyreModel, history, *, chunk: float = 2
         ANGLE_CORRECTION_LIMIT,
         TRACKING_TIME,
         advance_chunk,
+        chunk_at,
+        chunk_inputs,
         history_dataset,
         slip_stiffness_estimate,
     )
@@ -271,10 +258,6 @@ def simulate_history_quasi_steady(model: TyreModel, history, *, chunk: float = 2
     edges = np.linspace(start, end, n_chunks + 1)
     centres = 0.5 * (edges[1:] + edges[:-1])
     inputs_all = chunk_inputs(history, centres)
-    # every input of a chunk, the forces too where the history has them: interpolated once
-    # for the lap (the same values as at each chunk's middle, one call per chunk costs more)
-    held = {**inputs_all, **{name: np.interp(centres, history.time, getattr(history, name))
-                             for name in ("fx", "fy") if getattr(history, name) is not None}}
     means = np.zeros((n_chunks, N_TOTALS))
     extra = np.zeros((n_chunks, 2))
     row_rates = np.zeros((n_chunks, state.wear_mass.shape[1]))
@@ -329,7 +312,7 @@ def simulate_history_quasi_steady(model: TyreModel, history, *, chunk: float = 2
                 k += skip
                 continue
         t0, t1 = edges[k], edges[k + 1]
-        inputs = {name: float(values[k]) for name, values in held.items()}
+        inputs = chunk_at(inputs_all, k)
         if inputs["fz"] <= 0.0:
             if pending is not None:
                 _fill_span(pending, last, centres, edges, means, extra, row_rates, state)

@@ -106,13 +106,39 @@ class HubHistory:
                    w["Fz"].values, w["Fx"].values, w["Fy"].values, label=wheel)
 
 
-def _interpolate(history: HubHistory, t: float) -> dict[str, float]:
-    out = {}
-    for name in ("speed", "slip_angle", "slip_ratio", "camber", "fz", "fx", "fy"):
-        values = getattr(history, name)
-        if values is not None:
-            out[name] = float(np.interp(t, history.time, values))
-    return out
+def chunk_inputs(history: HubHistory, centres: np.ndarray) -> dict[str, np.ndarray]:
+    """The history's inputs at the chunk centres (linear interpolation), once for the lap.
+
+    Parameters
+    ----------
+    history
+        The wheel's hub history.
+    centres
+        Chunk centre times [s].
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        ``speed`` [m/s], ``slip_angle`` [rad], ``slip_ratio`` [-], ``camber`` [rad], ``fz``
+        [N], and ``fx``, ``fy`` [N] where the history has them, one value per chunk.
+    """
+    return {name: np.interp(centres, history.time, getattr(history, name))
+            for name in ("speed", "slip_angle", "slip_ratio", "camber", "fz", "fx", "fy")
+            if getattr(history, name) is not None}
+
+
+def chunk_at(inputs: dict[str, np.ndarray], k: int) -> dict[str, float]:
+    """Chunk ``k``'s inputs of :func:`chunk_inputs`, as the floats
+    :func:`advance_chunk` takes.
+
+    Parameters
+    ----------
+    inputs
+        :func:`chunk_inputs` of the lap.
+    k
+        The chunk.
+    """
+    return {name: float(values[k]) for name, values in inputs.items()}
 
 
 def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e-3,
@@ -157,6 +183,8 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
     start, end = float(history.time[0]), float(history.time[-1])
     n_chunks = max(int(math.ceil((end - start) / chunk)), 1)
     edges = np.linspace(start, end, n_chunks + 1)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    held = chunk_inputs(history, centres)
     means = np.zeros((n_chunks, N_TOTALS))
     extra = np.zeros((n_chunks, 2))  # wheel-frame Fx, Fy
     correction = 0.0
@@ -166,7 +194,7 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
     stiffness = slip_stiffness_estimate(model, float(np.max(history.fz)))
     for k in range(n_chunks):
         t0, t1 = edges[k], edges[k + 1]
-        inputs = _interpolate(history, 0.5 * (t0 + t1))
+        inputs = chunk_at(held, k)
         if inputs["fz"] <= 0.0:
             # off the ground: the brushes leave the road, the carcass relaxes
             continue
@@ -184,7 +212,6 @@ def simulate_history(model: TyreModel, history: HubHistory, *, chunk: float = 2e
                                    ANGLE_CORRECTION_LIMIT)
         if progress is not None:
             progress((k + 1) / n_chunks)
-    centres = 0.5 * (edges[1:] + edges[:-1])
     return history_dataset(model, history, centres, means, extra), state
 
 

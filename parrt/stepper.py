@@ -260,7 +260,7 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
     times
         Where to add the wall time of the footprint, the matrices and the brush kernel.
     threads
-        Threads the brush layer's rows are shared among (:func:`run_threads`): the same
+        Threads the brush layer's blocks are shared among (:func:`run_threads`): the same
         result to the bit. 1, the default, runs :func:`parrt.kernels.advance_tyre` as it
         is; more needs that kernel.
 
@@ -322,7 +322,7 @@ _EXECUTORS: dict[int, ThreadPoolExecutor] = {}
 
 
 def run_threads(arguments: tuple, threads: int) -> None:
-    """Run :func:`parrt.kernels.advance_tyre` on ``arguments`` with its brush layer's rows
+    """Run :func:`parrt.kernels.advance_tyre` on ``arguments`` with its brush layer's blocks
     shared among ``threads`` threads (:func:`parrt.kernels.advance_tyre_rank`).
 
     The calling thread is thread 0; the others come from a pool kept per thread count. The
