@@ -14,6 +14,7 @@ Run:
     python benchmarks/ideal_track_pipeline.py [--duration 30] [--grid reference|coarse|P,R]
                                               [--track TRACK.yaml] [--table TABLE.nc]
                                               [--chunk 0.002] [--threads 1]
+                                              [--contact transient|quasi_steady]
 
 ``--duration`` is simulated seconds from the start of the track (default 30 s, about four
 minutes: the start from rest, S1 and most of S2, up to 90 km/h and 1.6 m/s^2; the whole lap
@@ -21,7 +22,9 @@ with the stop and hold is ``--duration 0``, 76 s simulated, about 18 minutes at 
 grid). The hard curves S4 and S8, where most of the wear is, come after 30 s; over the whole
 lap the two modes' masses agree within 8.2 % (coupled / two-stage LF 1.082, RF 0.952, LR 1.080,
 RR 0.955) and RMS forces within 3.9 % (``docs/vehicle.md``, coupled mode; ``--table`` takes
-another table). ``--grid coarse`` is a
+another table). ``--contact quasi_steady`` runs the coupled tyres with the loop's
+quasi-steady contact (``parrt.quasi_steady_loop``; its error against the transient one:
+``benchmarks/coupled_contact.py``). ``--grid coarse`` is a
 10 mm x 6 brush grid (the table stays the reference tyre's). The tyre table is the test rig's,
 cached (characterised the first time, a few minutes).
 """
@@ -90,6 +93,8 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=1,
                         help="threads of the coupled run's four tyres (more than 1: the "
                              "one-thread coupled run is timed beside it)")
+    parser.add_argument("--contact", choices=("transient", "quasi_steady"),
+                        default="transient", help="the coupled tyres' contact")
     args = parser.parse_args()
     pitch, rows = grid_of(args.grid)
     until = args.duration if args.duration > 0.0 else None
@@ -118,9 +123,11 @@ def main() -> None:
         run_coupled(drive, tyre, WHEELS[:1], args.chunk, until=0.02, threads=args.threads,
                     **options)
         one_thread, wall_one_thread = timed("coupled, 1 thread", run_coupled, drive, tyre,
-                                            WHEELS, args.chunk, until=until, **options)
+                                            WHEELS, args.chunk, until=until,
+                                            contact=args.contact, **options)
     coupled, wall_coupled = timed("coupled", run_coupled, drive, tyre, WHEELS, args.chunk,
-                                  until=until, threads=args.threads, **options)
+                                  until=until, threads=args.threads, contact=args.contact,
+                                  **options)
     if one_thread is not None:
         same = all(np.array_equal(a.wear_mass, b.wear_mass)
                    for a, b in zip(one_thread.states, coupled.states, strict=True))
@@ -135,7 +142,9 @@ def main() -> None:
           f"(distance {float(coupled.vehicle_run['distance'].values[-1]):.0f} m, top speed "
           f"{3.6 * float(coupled.vehicle_run['speed'].max()):.0f} km/h), brush grid {grid}, "
           f"vehicle step {1e3 * summary['vehicle_time_step_s']:.1f} ms, chunk "
-          f"{1e3 * args.chunk:.0f} ms")
+          f"{1e3 * args.chunk:.0f} ms, contact {args.contact}"
+          + (f" (transient update on {summary['transient_share']:.3f} of the steps)"
+             if args.contact == "quasi_steady" else ""))
     if args.grid != "reference":
         print("note: the table is the reference grid's; the brush tyre is on the grid above")
     print("\nper wheel: mass lost [mg] and RMS of the brush tyre's Fx, Fy [N], coupled / "
@@ -173,7 +182,8 @@ def main() -> None:
           f"(one tyre's share: {4 * simulated / brush:.2f} in its kernel; with threads the "
           "kernels' times overlap)")
     print(f"RESULT wall_two_stage_s={wall_two_stage:.1f} wall_coupled_s={wall_coupled:.1f} "
-          f"rtf_coupled_four_tyres={summary['real_time_factor']:.3f} threads={args.threads}")
+          f"rtf_coupled_four_tyres={summary['real_time_factor']:.3f} threads={args.threads} "
+          f"contact={args.contact}")
 
 
 if __name__ == "__main__":

@@ -4,9 +4,10 @@ runs its steady states take.
 Characterises ``scenarios/tyres/reference_195_65_R15.yaml`` over the default grid
 (``parrt.testrig.TableGrid``) in this process, after a small characterisation that compiles
 the kernels (or loads them from numba's cache), and prints per load and camber the points,
-the brush-layer runs of ``parrt.rig.steady_state`` per point and the processor time, then
+the structural iterates of ``parrt.rig.steady_state`` per point (each a brush-layer run, or
+a column march to its fixed point: ``parrt.rig.ColumnMarch``) and the processor time, then
 
-    RESULT table_core_s=<s> runs_per_point=<n> points=<n>
+    RESULT table_core_s=<s> runs_per_point=<n> marches_per_point=<n> points=<n>
 
 With ``--baseline DIR`` the same script of another checkout (its own code first on the path)
 runs in a subprocess first and the two are printed side by side with their ratio, and with
@@ -43,33 +44,48 @@ def measure(save: Path | None) -> dict[str, float]:
     characterise(tyre, TableGrid(slip_ratio=(0.0,), slip_angle_deg=(-1.0, 0.0, 1.0),
                                  fz=(4500.0,), camber_deg=(0.0,)))
     runs: list[int] = []
+    marches: list[int] = []
     advance, steady = rig._advance, rig.steady_state
-    count = [0]
+    column = getattr(rig, "ColumnMarch", None)
+    mean_totals = column.mean_totals if column is not None else None
+    count = [0, 0]  # brush-layer runs (a settling run and an averaging window each), marches
 
     def counted_advance(*args, **kwargs):
         count[0] += 1
         return advance(*args, **kwargs)
 
+    def counted_mean(self, *args, **kwargs):
+        count[0] += 2  # one evaluation of the structure's iterate, as a run pair is
+        before = self.marches
+        result = mean_totals(self, *args, **kwargs)
+        count[1] += self.marches - before
+        return result
+
     def counted_steady(*args, **kwargs):
-        before = count[0]
+        before = list(count)
         result = steady(*args, **kwargs)
-        runs.append((count[0] - before) // 2)  # a settling run and an averaging window each
+        runs.append((count[0] - before[0]) // 2)
+        marches.append(count[1] - before[1])
         return result
 
     rig._advance, rig.steady_state = counted_advance, counted_steady
+    if column is not None:
+        column.mean_totals = counted_mean
     grid = TableGrid()
     jobs = characterisation_jobs(grid)
     cpu = time.process_time()
     table = characterise(tyre, grid)
     cpu = time.process_time() - cpu
     rig._advance, rig.steady_state = advance, steady
+    if column is not None:
+        column.mean_totals = mean_totals
     forces = [job for job in jobs if job[0] == "forces"]
     print(f"{len(forces)} force sweeps (load, camber) and {len(jobs) - len(forces)} step "
           f"responses; {len(runs)} steady states")
     if save is not None:
         table.to_netcdf(save)
     return {"table_core_s": cpu, "runs_per_point": float(np.mean(runs)),
-            "points": float(len(runs))}
+            "marches_per_point": float(np.mean(marches)), "points": float(len(runs))}
 
 
 def compare(mine: Path, other: Path) -> None:
@@ -115,7 +131,8 @@ def main() -> None:
             print(f"{key:<22}{baseline[key]:10.2f}{figures[key]:10.2f}"
                   f"{figures[key] / baseline[key]:8.3f}")
     print(f"RESULT table_core_s={figures['table_core_s']:.1f} "
-          f"runs_per_point={figures['runs_per_point']:.2f} points={figures['points']:.0f}")
+          f"runs_per_point={figures['runs_per_point']:.2f} "
+          f"marches_per_point={figures['marches_per_point']:.2f} points={figures['points']:.0f}")
 
 
 if __name__ == "__main__":

@@ -3,9 +3,11 @@
 Three solvers share the tyre step of :mod:`parrt.stepper`:
 
 * :func:`simulate` integrates the full tyre (brushes, ring, plate) in time;
-* :func:`steady_state` finds the steady rolling state: the brush layer is marched through the
-  patch with the structure held at its static deflection under the contact forces, iterating
-  (Broyden on the plate yaw and ring roll) until structure and contact agree;
+* :func:`steady_state` finds the steady rolling state: the brush field of the patch with the
+  structure held at its static deflection under the contact forces (one column of brushes
+  marched through the patch, :class:`ColumnMarch`, or the whole window marched for more than a
+  transit), iterating (Broyden on the plate yaw and ring roll) until structure and contact
+  agree;
 * :func:`step_response` measures relaxation lengths from a step in slip.
 """
 
@@ -19,6 +21,7 @@ import numpy as np
 from parrt import kernels, stepper
 from parrt.kernels import (
     N_STRUCTURE,
+    N_TOTALS,
     PLATE_X,
     PLATE_Y,
     PLATE_YAW,
@@ -256,11 +259,118 @@ def _structure_force(totals: np.ndarray) -> np.ndarray:
     return force
 
 
+class ColumnMarch:
+    """The steady brush field of a frozen structure from one column's passage
+    (:func:`parrt.kernels.march_column`), for a condition and step.
+
+    Marches the column to a fixed point of its neighbour behind (at most
+    :data:`MAX_MARCHES`, until the mean Fx, Fy move by at most :data:`MARCH_TOLERANCE` of the
+    load); the record of the last march is the next call's first guess, so that a structural
+    iteration's later calls need fewer marches.
+
+    Parameters
+    ----------
+    model
+        The tyre.
+    condition
+        The rig's condition.
+    dt
+        Step [s]; the belt must move a pitch in a whole number of them (:meth:`applies`).
+    """
+
+    def __init__(self, model: TyreModel, condition: RigCondition, dt: float) -> None:
+        self.model = model
+        self.condition = condition
+        self.dt = dt
+        self.radius = model.rolling_radius(condition.fz)
+        self.spin = condition.spin(self.radius)
+        self.pitch_angle = 2.0 * math.pi / model.grid.n_theta
+        self.pitch_length = self.radius * self.pitch_angle
+        per_pitch = self.pitch_length / max(self.spin * self.radius * dt, 1e-300)
+        self.steps_per_pitch = int(round(per_pitch))
+        self._whole = self.steps_per_pitch >= 1 and abs(per_pitch - self.steps_per_pitch) \
+            <= 1e-9 * per_pitch
+        self._record: tuple[np.ndarray, np.ndarray] | None = None
+        self.marches = 0
+
+    def applies(self) -> bool:
+        """Whether the belt rolls forward a pitch in a whole number of steps."""
+        return self._whole and self.spin > 0.0
+
+    def mean_totals(self, state: TyreState, tilt: float) -> np.ndarray:
+        """The steady patch's mean totals per step (``parrt.kernels.TOTAL_*``) with the
+        structure frozen; the window's brushes set to the steady field.
+
+        Parameters
+        ----------
+        state
+            The tyre state: its structure (``displacement``) is the frozen one, its window's
+            brushes are set in place (wear and rotation stay as they were).
+        tilt
+            The ring's roll, added to the condition's camber [rad].
+        """
+        model, condition, dt = self.model, self.condition, self.dt
+        ring_tilt = condition.camber + tilt
+        footprint = model.footprint(condition.fz, round(ring_tilt, 4))
+        factor = model.factor_grid(footprint)
+        layer = stepper.layer_arguments(model, footprint, factor, 1.0, self.radius,
+                                        self.spin * self.radius * dt)
+        per_pitch = self.steps_per_pitch
+        half_count = int(math.ceil(-footprint.x0 / self.pitch_length)) + 1
+        front = int(math.floor(state.rotation[0] / self.pitch_angle + 0.5)) + half_count
+        x_start = self.radius * (front * self.pitch_angle - state.rotation[0])
+        n_steps = 2 * half_count * per_pitch
+        n_y = model.grid.n_y
+        banded = (model.coupling[0] > 0.0 or model.coupling[1] > 0.0) and layer[10] > 1
+        shape = (n_steps + 1, layer[10] if banded else 1, n_y)
+        record = self._record
+        known = record is not None and record[0].shape[:3] == shape
+        if not known:
+            record = (np.zeros((*shape, state.kinematics.shape[2])),
+                      np.zeros(shape, dtype=np.int8))
+        hub_vx, hub_vy = condition.hub_velocity
+        totals = np.zeros(N_TOTALS)
+        last = None
+        for _ in range(MAX_MARCHES):
+            history = (np.empty((*shape, state.kinematics.shape[2])),
+                       np.empty(shape, dtype=np.int8))
+            energy = np.empty((n_steps + 1, n_y))
+            kernels.march_column(n_steps, per_pitch, dt, x_start, self.pitch_length,
+                                 history[0], history[1], energy, record[0], record[1], known,
+                                 *layer, self.radius, hub_vx, hub_vy, self.spin,
+                                 model.camber_yaw_rate(self.spin, ring_tilt),
+                                 float(state.displacement[PLATE_YAW]), totals)
+            self.marches += 1
+            mean = totals / per_pitch
+            record, known = history, True
+            if last is not None and max(abs(mean[TOTAL_FX] - last[TOTAL_FX]),
+                                        abs(mean[TOTAL_FY] - last[TOTAL_FY])) \
+                    <= MARCH_TOLERANCE * condition.fz:
+                break
+            last = mean.copy()
+        self._record = record
+        n_theta = model.grid.n_theta
+        for k in range(2 * half_count + 1):
+            index = (front - k) % n_theta
+            state.kinematics[index] = record[0][k * per_pitch, 0]
+            state.flags[index] = record[1][k * per_pitch, 0]
+            state.pass_energy[index] = energy[k * per_pitch]
+        return mean
+
+
+# the column march stops when a march moves the mean Fx and Fy by at most this x Fz, or after
+# MAX_MARCHES marches: each march shrinks the change about fiftyfold, so the last one is then
+# within 1e-7 of the load of the fixed point, below what the structural iteration's
+# tolerance moves
+MARCH_TOLERANCE = 1e-6
+MAX_MARCHES = 6
+
+
 def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState | None = None,
                  rigid: bool = False, dt: float | None = None, passes: float = 1.3,
                  window_pitches: int = 4, tolerance: float = 1e-7,
                  max_iterations: int = 12, jacobian: np.ndarray | None = None,
-                 repeat_passes: float | None = None) -> SteadyResult:
+                 repeat_passes: float | None = None, method: str = "column") -> SteadyResult:
     """Steady rolling forces, powers and wear rate under a constant condition.
 
     The brush layer is run with the structure frozen at a trial static deflection for
@@ -278,6 +388,13 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
     (``SteadyResult.jacobian``) instead of half the plain substitution: along a slip sweep
     the derivative changes little from point to point, and the iteration then needs about
     half the brush-layer runs.
+
+    ``method`` ``"column"`` (the default) finds the brush field of each structural iterate
+    from one column's passage through the patch (:class:`ColumnMarch`: the same field and
+    totals, a tenth of the brush updates or less) wherever the belt moves a pitch in a whole
+    number of steps, and by the window's march as above elsewhere (``passes``,
+    ``window_pitches`` and ``repeat_passes`` apply to that only); ``"march"`` always marches
+    the window.
     """
     dt = time_step(model, condition) if dt is None else dt
     state = model.new_state() if state is None else state
@@ -292,11 +409,20 @@ def steady_state(model: TyreModel, condition: RigCondition, *, state: TyreState 
     spin = condition.spin(model.rolling_radius(condition.fz))
     structure = model.structure(condition.fz, spin)
 
+    if method not in ("column", "march"):
+        raise ValueError(f"method must be 'column' or 'march', not {method!r}")
+    column = ColumnMarch(model, condition, dt) if method == "column" else None
+    if column is not None and not column.applies():
+        column = None
+
     def evaluate(displacement: np.ndarray, settle: int) -> tuple[np.ndarray, np.ndarray]:
         state.displacement[:] = displacement
         state.velocity[:] = 0.0
         state.acceleration[:] = 0.0
         tilt = 0.0 if rigid else float(displacement[RING_CAMBER])
+        if column is not None:
+            mean = column.mean_totals(state, tilt)
+            return mean, structure.static_deflection(_structure_force(mean))
         _advance(model, condition, state, settle, dt, True, tilt)
         totals, _ = _advance(model, condition, state, window_steps, dt, True, tilt)
         mean = totals.mean(axis=0)

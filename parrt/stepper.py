@@ -287,19 +287,12 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
     else:
         totals, structure = out
     radius = model.rolling_radius(fz)
-    grid = model.grid
-    values = model.tyre.values
     started = _time.perf_counter()
     arguments = (
         n_steps, dt, state.rotation, state.kinematics, state.flags, state.pass_energy,
-        state.wear_mass, grid.y_centres, footprint.pressure, factor, footprint.x0,
-        footprint.dx, fz / footprint_fz, footprint.lead, footprint.trail, footprint.length,
-        edge_band(model, spin * radius * dt), int(values["trailing_substeps"]),
-        trailing_band(model, radius), grid.mass, grid.stiffness, grid.damping,
-        grid.area * (radius / values["unloaded_radius"]), grid.width,
-        model.coupling, model.friction_code, model.friction_params,
-        model.friction_table, model.wear_code, model.wear_params, model.rho,
-        values["land_ratio"], -footprint.x0, radius, vx, vy, spin,
+        state.wear_mass,
+        *layer_arguments(model, footprint, factor, fz / footprint_fz, radius, spin * radius * dt),
+        -footprint.x0, radius, vx, vy, spin,
         model.camber_yaw_rate(spin, tilt), rigid, state.displacement, state.velocity,
         state.acceleration, *matrices, totals, structure)
     if threads < 1:
@@ -316,6 +309,38 @@ def advance(model: TyreModel, state: TyreState, n_steps: int, dt: float, vx: flo
         times.brush += _time.perf_counter() - started
     _check_finite(totals, structure, vx, vy, spin, tilt, fz)
     return totals, structure
+
+
+def layer_arguments(model: TyreModel, footprint, factor: np.ndarray, pressure_scale: float,
+                    radius: float, travel: float) -> tuple:
+    """The brush layer's arguments of :func:`parrt.kernels.advance_tyre`, ``y_position`` to
+    ``land_ratio``, for a footprint (:meth:`parrt.model.TyreModel.footprint`) and its friction
+    factor grid.
+
+    Parameters
+    ----------
+    model : TyreModel
+        The tyre.
+    footprint : parrt.footprint.Footprint
+        The footprint.
+    factor : numpy.ndarray
+        Its friction factor grid (:meth:`parrt.model.TyreModel.factor_grid`).
+    pressure_scale : float
+        Multiplies its pressure (load over the footprint's load) [-].
+    radius : float
+        Rolling radius [m].
+    travel : float
+        Distance the belt moves in a step [m] (:func:`edge_band`).
+    """
+    grid = model.grid
+    values = model.tyre.values
+    return (grid.y_centres, footprint.pressure, factor, footprint.x0, footprint.dx,
+            pressure_scale, footprint.lead, footprint.trail, footprint.length,
+            edge_band(model, travel), int(values["trailing_substeps"]),
+            trailing_band(model, radius), grid.mass, grid.stiffness, grid.damping,
+            grid.area * (radius / values["unloaded_radius"]), grid.width, model.coupling,
+            model.friction_code, model.friction_params, model.friction_table,
+            model.wear_code, model.wear_params, model.rho, values["land_ratio"])
 
 
 _EXECUTORS: dict[int, ThreadPoolExecutor] = {}

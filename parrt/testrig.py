@@ -243,10 +243,15 @@ def _compile_rig(tyre: TyreParameters) -> None:
     from parrt.rig import RigCondition, steady_state
 
     with contextlib.suppress(Exception):
-        coarse = tyre.replace(circumferential_pitch=0.02, lateral_rows=4)
-        steady_state(TyreModel(coarse), RigCondition(10.0, 0.01, 0.0, 0.0,
-                                                     float(tyre["reference_load"])),
-                     passes=0.2, window_pitches=1, max_iterations=1)
+        coarse = TyreModel(tyre.replace(circumferential_pitch=0.02, lateral_rows=4))
+        condition = RigCondition(10.0, 0.01, 0.0, 0.0, float(tyre["reference_load"]))
+        # the window's march (the step responses' kernel) and the column march (the steady
+        # states'), the latter at two steps a pitch, where it applies
+        steady_state(coarse, condition, passes=0.2, window_pitches=1, max_iterations=1,
+                     method="march")
+        radius = coarse.rolling_radius(condition.fz)
+        half_pitch = math.pi / coarse.grid.n_theta / condition.spin(radius)
+        steady_state(coarse, condition, dt=half_pitch, max_iterations=1)
 
 
 def _run_job(tyre: TyreParameters, grid: TableGrid, worn_depth: np.ndarray | None,
@@ -349,9 +354,10 @@ def characterise(tyre: TyreParameters, grid: TableGrid | None = None, *, workers
 #: 3: the brush spring at mid-step, two steps per pitch; 4: a sliding tip's inertia by the
 #: trapezoidal rule; 5: the ring's gyroscopic coupling with the sign of dL/dt = M, which moves
 #: the relaxation lengths; 6: the force sweep a continuation with warm-started structural
-#: iterations, which moves the table within the iteration's tolerance),
+#: iterations, which moves the table within the iteration's tolerance; 7: each iterate's brush
+#: field the steady one exactly, by the column march, without the previous iterate's memory),
 #: so that no cached table of an older model is reused.
-TABLE_REVISION = 6
+TABLE_REVISION = 7
 
 
 #: Parameters the rig's steady forces do not depend on: :func:`parrt.rig.steady_state` holds

@@ -35,6 +35,9 @@ QUASI_STEADY_REAL_TIME_FACTOR = 6.0
 #: Coupled mode runs the four brush tyres inside the car's loop, one core (docs/vehicle.md,
 #: Speed: 0.60 over the ideal track's lap).
 COUPLED_REAL_TIME_FACTOR = 0.6
+#: The same with the loop's quasi-steady contact (benchmarks/coupled_contact.py --threads 1:
+#: 0.97 over the ideal track's lap).
+COUPLED_QUASI_STEADY_REAL_TIME_FACTOR = 0.95
 _REFERENCE_BRUSHES = 398 * 20  # brushes of the reference grid
 
 
@@ -164,7 +167,9 @@ def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
     real_time_factor = (QUASI_STEADY_REAL_TIME_FACTOR if brush.contact == "quasi_steady"
                         else BRUSH_REAL_TIME_FACTOR)
     if scenario.coupling == "coupled":
-        brush_seconds = lap * scale * len(wheels) / 4 / COUPLED_REAL_TIME_FACTOR
+        coupled_factor = (COUPLED_QUASI_STEADY_REAL_TIME_FACTOR if brush.contact ==
+                          "quasi_steady" else COUPLED_REAL_TIME_FACTOR)
+        brush_seconds = lap * scale * len(wheels) / 4 / coupled_factor
     else:
         brush_seconds = laps * lap * scale * len(wheels) / real_time_factor / max(
             1, min(workers, len(wheels)))

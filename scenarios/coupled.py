@@ -41,6 +41,7 @@ from parrt.kernels import (
 )
 from parrt.model import TyreModel, TyreState
 from parrt.parameters import TyreParameters
+from parrt.quasi_steady_loop import HeldContact, loop_inputs
 from parrt.ring import longitudinal_stiffness
 from parrt.simulate import HubHistory, history_dataset, slip_stiffness_estimate
 from parrt.stepper import (
@@ -57,6 +58,10 @@ from scenarios.schema import DriveScenario
 from vehicle import kernels as vk
 from vehicle.simulation import WHEELS, TyreBlowUpError
 
+# the brush contacts of the loop: every step transient, or held where steady
+# (parrt.quasi_steady_loop); scenarios.pipeline.CONTACT_MODES names the same
+CONTACTS = ("transient", "quasi_steady")
+
 
 class WheelTyre:
     """One wheel's brush tyre: its model, its state, and what its steps reuse.
@@ -66,15 +71,49 @@ class WheelTyre:
     model
         The tyre (its own instance: the footprints and stepping matrices it keeps for its
         load, tilt and spin are then not evicted by another wheel's).
+    contact
+        ``transient`` (every step) or ``quasi_steady`` (:mod:`parrt.quasi_steady_loop`).
+    steady
+        The tyre's steady characteristic for the quasi-steady contact's held steps
+        (:class:`parrt.quasi_steady_loop.HeldContact`); None: none.
     """
 
-    def __init__(self, model: TyreModel) -> None:
+    def __init__(self, model: TyreModel, contact: str = "transient",
+                 steady: Callable[[float, float, float, float],
+                                  tuple[float, float, float]] | None = None) -> None:
         self.model = model
         self.state = model.new_state()
         self._slopes: dict[float, tuple[float, float, float]] = {}
         self._totals = np.zeros((0, N_TOTALS))
         self._structure = np.zeros((0, N_STRUCTURE))
         self.times = StepTimes()
+        if contact not in CONTACTS:
+            raise ValueError(f"unknown contact {contact!r}: expected one of "
+                             f"{', '.join(CONTACTS)}")
+        self.held = HeldContact(model, self.state, steady=steady) \
+            if contact == "quasi_steady" else None
+
+    def step(self, time: float, vx: float, vy: float, spin: float, camber: float, fz: float,
+             dt: float) -> tuple[np.ndarray, float, float, float, float, float]:
+        """:meth:`advance` over ``[time, time + dt]``, or with the quasi-steady contact
+        (:mod:`parrt.quasi_steady_loop`) the held window's outputs where its indicators
+        allow; the same outputs."""
+        held = self.held
+        if held is None:
+            return self.advance(vx, vy, spin, camber, fz, dt)
+        inputs = loop_inputs(self.model, vx, vy, spin, camber, fz)
+        if held.holds(time, dt, inputs):
+            return held.hold_step(spin, dt, inputs)
+        rows_before = held.row_mass()
+        outputs = self.advance(vx, vy, spin, camber, fz, dt)
+        held.record(time, dt, inputs, outputs[0], outputs[1:], held.row_mass() - rows_before,
+                    spin)
+        return outputs
+
+    def finish(self) -> None:
+        """End a hold still open (its turn and mass carried into the state)."""
+        if self.held is not None:
+            self.held.release()
 
     def advance(self, vx: float, vy: float, spin: float, camber: float, fz: float,
                 dt: float) -> tuple[np.ndarray, float, float, float, float, float]:
@@ -176,6 +215,10 @@ class BrushTyres:
         Threads the four tyres of a step are shared among (each thread takes the next wheel
         not yet taken): each tyre's step is its own, so the result is the one-thread result
         to the bit; the brush kernel runs without the GIL, the Python between them does not.
+    contact
+        ``transient`` (every step) or ``quasi_steady`` (:mod:`parrt.quasi_steady_loop`).
+    steady
+        The steady characteristic the held steps follow (:class:`WheelTyre`).
     """
 
     tyre: TyreParameters
@@ -185,17 +228,19 @@ class BrushTyres:
     rows: int | None = None
     spin_implicit: bool = True
     threads: int = 1
+    contact: str = "transient"
+    steady: Callable[[float, float, float, float], tuple[float, float, float]] | None = None
     wheels: list[WheelTyre] = field(init=False)
 
     def __post_init__(self) -> None:
-        self.wheels = [WheelTyre(TyreModel(self.tyre, pitch=self.pitch, rows=self.rows))
-                       for _ in WHEELS]
+        self.wheels = [WheelTyre(TyreModel(self.tyre, pitch=self.pitch, rows=self.rows),
+                                 self.contact, self.steady) for _ in WHEELS]
         self.steps_per_chunk = max(int(round(self.chunk / self.vehicle_step)), 1)
         self.steps = 0
         self._sum = np.zeros((4, N_TOTALS))
         self._sum_wheel = np.zeros((4, 2))
         self._in_chunk = 0
-        self._chunks: list[tuple[np.ndarray, np.ndarray]] = []
+        self._chunks: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
         if self.threads < 1:
             raise ValueError(f"threads must be at least 1, not {self.threads}")
         self._executor = None if self.threads == 1 else ThreadPoolExecutor(
@@ -220,7 +265,7 @@ class BrushTyres:
         inputs = hub[:, [vk.H_VX, vk.H_VY, vk.H_OMEGA, vk.H_GAMMA, vk.H_FZ]].tolist()
         if self._executor is None:
             for i in range(len(inputs)):
-                self._step_wheel(i, inputs[i], dt, forces, spin_slope)
+                self._step_wheel(i, time, inputs[i], dt, forces, spin_slope)
         else:
             # each thread takes the next wheel not yet taken (next() on a count is atomic
             # under the GIL): a thread whose tyres step slower, or whose core is slower,
@@ -229,7 +274,7 @@ class BrushTyres:
 
             def share() -> None:
                 while (i := next(claims)) < len(inputs):
-                    self._step_wheel(i, inputs[i], dt, forces, spin_slope)
+                    self._step_wheel(i, time, inputs[i], dt, forces, spin_slope)
 
             others = [self._executor.submit(share) for _ in range(1, self.threads)]
             errors = []
@@ -253,19 +298,21 @@ class BrushTyres:
             self._sum_wheel = np.zeros((4, 2))
             self._in_chunk = 0
 
-    def _step_wheel(self, i: int, inputs: list[float], dt: float, forces: np.ndarray,
-                    spin_slope: np.ndarray) -> None:
+    def _step_wheel(self, i: int, time: float, inputs: list[float], dt: float,
+                    forces: np.ndarray, spin_slope: np.ndarray) -> None:
         """Advance wheel ``i`` over the step; its rows of ``forces``, ``spin_slope`` and the
         chunk sums are its own."""
         vx, vy, spin, camber, fz = inputs
+        wheel = self.wheels[i]
         if not fz > 0.0:
             # off the ground: no force; the brushes keep their state, as in simulation mode
+            wheel.finish()
             forces[i] = 0.0
             spin_slope[i] = 0.0
             return
-        wheel = self.wheels[i]
         try:
-            mean, fx_mean, fy_mean, fx, fy, mz = wheel.advance(vx, vy, spin, camber, fz, dt)
+            mean, fx_mean, fy_mean, fx, fy, mz = wheel.step(time, vx, vy, spin, camber, fz,
+                                                            dt)
         except FloatingPointError as error:
             raise TyreBlowUpError(str(error), wheel=i) from error
         forces[i, 0] = fx
@@ -277,28 +324,40 @@ class BrushTyres:
         self._sum_wheel[i, 1] += fy_mean
 
     def close(self) -> None:
-        """End the threads (:attr:`threads` > 1)."""
+        """End the threads (:attr:`threads` > 1) and any hold still open."""
+        for wheel in self.wheels:
+            wheel.finish()
         if self._executor is not None:
             self._executor.shutdown()
             self._executor = None
 
-    def _chunk(self, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    def _chunk(self, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Means of the open chunk; its wear as a rate over a whole chunk, so that rate times
-        chunk is the mass lost in it exactly (also for a last, partial chunk)."""
+        chunk is the mass lost in it exactly (also for a last, partial chunk); and each
+        wheel's transient steps so far (:attr:`WheelTyre.held`; all of them in the transient
+        contact)."""
         means = self._sum / self._in_chunk
         means[:, TOTAL_WEAR_MASS] = self._sum[:, TOTAL_WEAR_MASS] / (self.steps_per_chunk * dt)
-        return means, self._sum_wheel / self._in_chunk
+        transient = np.array([np.nan if w.held is None else w.held.transient_steps
+                              for w in self.wheels])
+        return means, self._sum_wheel / self._in_chunk, transient
 
     def chunk_results(self, start: float, dt: float) -> tuple[np.ndarray, np.ndarray,
-                                                             np.ndarray]:
-        """Chunk centres [s], totals ``(4, n, N_TOTALS)`` and wheel-frame Fx, Fy ``(4, n, 2)``
-        of the run so far."""
+                                                             np.ndarray, np.ndarray]:
+        """Chunk centres [s], totals ``(4, n, N_TOTALS)``, wheel-frame Fx, Fy ``(4, n, 2)``
+        and the share of each chunk's steps the transient update ran ``(4, n)`` (NaN in the
+        transient contact) of the run so far."""
         chunks = [*self._chunks, self._chunk(dt)] if self._in_chunk else self._chunks
         duration = self.steps_per_chunk * dt
         centres = start + duration * (np.arange(len(chunks)) + 0.5)
         totals = np.stack([c[0] for c in chunks], axis=1)
         wheel = np.stack([c[1] for c in chunks], axis=1)
-        return centres, totals, wheel
+        counts = np.stack([c[2] for c in chunks], axis=1)
+        steps = np.full(len(chunks), float(self.steps_per_chunk))
+        if self._in_chunk:
+            steps[-1] = self._in_chunk
+        transient = np.diff(counts, axis=1, prepend=0.0) / steps
+        return centres, totals, wheel, transient
 
 
 @dataclass
@@ -337,7 +396,8 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
                 pitch: float | None = None, rows: int | None = None,
                 spin_implicit: bool = True,
                 progress: Callable[[str, int, int], None] | None = None,
-                echo: Callable[[str], None] | None = None, threads: int = 1) -> PipelineRun:
+                echo: Callable[[str], None] | None = None, threads: int = 1,
+                contact: str = "transient") -> PipelineRun:
     """Drive the car of a drive scenario with the brush tyres in the loop.
 
     Parameters
@@ -371,6 +431,11 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
     threads
         Threads the four tyres of a vehicle step are shared among (:class:`BrushTyres`);
         the same result to the bit.
+    contact
+        ``transient`` or ``quasi_steady`` (:mod:`parrt.quasi_steady_loop`, its held steps
+        following the table tyre's steady characteristic; the tyre runs then carry
+        ``transient_update``, the share of each chunk's steps the transient update ran, and
+        the summary ``transient_share``).
 
     Returns
     -------
@@ -390,8 +455,9 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
     path, findings = prepared_path(drive, echo)
     settings = drive.settings
     dt = settings["time_step"] if time_step is None else float(time_step)
+    # the held steps of the quasi-steady contact follow the table's steady characteristic
     tyres = BrushTyres(tyre, chunk, dt, pitch=pitch, rows=rows, spin_implicit=spin_implicit,
-                       threads=threads)
+                       threads=threads, contact=contact, steady=drive.table_tyre.forces)
 
     def report(share: float) -> None:
         if progress is not None:
@@ -409,7 +475,7 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
     vehicle_run = to_dataset(run, scenario=drive.text, scenario_hash=drive.hash,
                              version=__version__)
     start = float(run.record[0, vk.C_T])
-    centres, totals, wheel_forces = tyres.chunk_results(start, dt)
+    centres, totals, wheel_forces, transient = tyres.chunk_results(start, dt)
     tyre_runs, states = [], []
     for wheel in wheels:
         i = WHEELS.index(wheel)
@@ -418,7 +484,13 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
         data = history_dataset(tyres.wheels[i].model, history, centres, totals[i],
                                wheel_forces[i])
         data.attrs.update({"coupling": "coupled", "vehicle_time_step_s": dt,
-                           "chunk_s": tyres.steps_per_chunk * dt})
+                           "chunk_s": tyres.steps_per_chunk * dt, "contact": contact})
+        if contact == "quasi_steady":
+            data["transient_update"] = ("time", transient[i], {
+                "long_name": "share of the chunk's vehicle steps the transient brush update "
+                             "ran (else the steady window was held: parrt.quasi_steady_loop)",
+                "units": "1"})
+            data.attrs["transient_share"] = float(np.mean(transient[i]))
         tyre_runs.append(data)
         states.append(tyres.wheels[i].state)
     times = tyres.times
@@ -436,7 +508,10 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
         "wall_footprint_s": times.footprints,
         "wall_structure_s": times.structure,
         "overhead_share": 1.0 - times.brush / run.wall_time,
+        "contact": contact,
     }
+    if contact == "quasi_steady":
+        summary["transient_share"] = float(np.mean(transient))
     return PipelineRun(vehicle_run, tyre_runs, states, summary)
 
 

@@ -10,8 +10,9 @@ Scenario keys (paths relative to the scenario file)::
     wheels      wheels whose brush tyres are mapped, some of LF, RF, LR, RR
     chunk       [s] the brush tyres' outputs are means over chunks of this length
     coupling    entry of COUPLING (optional): two_stage (default, seed 002) or coupled
-    contact     the brush tyres' contact update in the two-stage chain (optional): transient
-                (every step) or quasi_steady (parrt.quasi_steady); default DEFAULT_CONTACT
+    contact     the brush tyres' contact update (optional): transient (every step) or
+                quasi_steady (the two-stage chain: parrt.quasi_steady; coupled mode:
+                parrt.quasi_steady_loop); default DEFAULT_CONTACT
     grid        brush grid override (optional): pitch [m] and/or rows
     mileage     long mileage (optional): see scenarios.mileage_run
     sweep       sensitivity sweep for `parrt sweep` (optional; `parrt run` runs the nominal

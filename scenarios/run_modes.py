@@ -157,7 +157,8 @@ def _coupled(brush: BrushRun, drive: DriveScenario, tyre: TyreParameters | None,
     # the wheel workers' cores become threads of the one process: the tyres of a step share
     # them (the same result)
     run = run_coupled(drive, tyre, brush.wheels, brush.chunk, pitch=brush.grid.pitch,
-                      rows=brush.grid.rows, progress=progress, threads=pool.workers)
+                      rows=brush.grid.rows, progress=progress, threads=pool.workers,
+                      contact=brush.contact)
     return LapRun(run.vehicle_run, run.tyre_runs, np.stack([s.wear_mass for s in run.states]),
                   {**run.summary, "coupling": "coupled"})
 

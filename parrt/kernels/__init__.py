@@ -20,6 +20,8 @@ difference of nearly equal numbers.
 * :mod:`~parrt.kernels.structure`: the ring and plate's Newmark step;
 * :mod:`~parrt.kernels.loop`: the time loop on imposed hub motion, on one thread or shared
   among several;
+* :mod:`~parrt.kernels.column`: one column of brushes marched through a steady patch (the
+  test rig's steady states);
 * :mod:`~parrt.kernels.sync`: atomic counters and the barrier the threads of a loop meet at.
 
 The law codes they dispatch on are declared in :mod:`parrt.law_codes` (plain Python, so that
@@ -43,6 +45,7 @@ from parrt.kernels.brush import (
     layer_work,
 )
 from parrt.kernels.brush_threads import layer_blocks
+from parrt.kernels.column import march_column
 from parrt.kernels.friction import (
     COULOMB,
     HUEMER,
@@ -219,7 +222,7 @@ __all__ = [
     "W_TOP", "W_Z", "advance_tyre", "advance_tyre_rank", "atomic_add", "atomic_load",
     "band_step", "barrier", "brush_layer_step", "creep_limited",
     "end_velocity", "flush_stale_caches", "friction_coefficient", "friction_table",
-    "block_count", "combine_blocks", "layer_blocks", "layer_step", "layer_work",
+    "block_count", "combine_blocks", "layer_blocks", "layer_step", "layer_work", "march_column",
     "log_speed_shape", "mid_step_neighbours", "neighbour_prediction", "newmark_step",
     "nominal_pressure", "pressure_factor", "pressure_factor_grid", "release_brush",
     "row_values", "sliding_speed", "solve_sliding_batch", "solve_sliding_speed",
