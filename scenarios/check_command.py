@@ -18,12 +18,12 @@ from scenarios.schema import DriveInputs
 from toolbox.inputs import load_yaml
 
 #: Core-seconds of one test-rig characterisation of a new tyre at the reference grid (5 mm x
-#: 20 rows): 23.7 s in one process (benchmarks/table_cost.py), 26 s in the sweep case of
+#: 20 rows): 5.7 s in one process (benchmarks/table_cost.py), 6.0 s in the sweep case of
 #: benchmarks/chain_cost.py.
-RIG_CORE_SECONDS = 24.0
+RIG_CORE_SECONDS = 6.0
 #: Share of a characterisation its step responses take (the relaxation lengths, all that
-#: runs for a tyre whose steady forces are cached): 0.6 of 22.4 core-seconds.
-RELAXATION_SHARE = 0.03
+#: runs for a tyre whose steady forces are cached): 0.68 of 5.7 core-seconds.
+RELAXATION_SHARE = 0.12
 #: Real-time factor of the 14-DOF car on table tyres, one core (benchmarks/vehicle_ideal_track.py).
 VEHICLE_REAL_TIME_FACTOR = 150.0
 #: Real-time factor of one brush tyre at the reference grid at 3 deg, one core
@@ -35,9 +35,9 @@ QUASI_STEADY_REAL_TIME_FACTOR = 6.0
 #: Coupled mode runs the four brush tyres inside the car's loop, one core (docs/vehicle.md,
 #: Speed: 0.60 over the ideal track's lap).
 COUPLED_REAL_TIME_FACTOR = 0.6
-#: The same with the loop's quasi-steady contact (benchmarks/coupled_contact.py --threads 1:
-#: 0.97 over the ideal track's lap).
-COUPLED_QUASI_STEADY_REAL_TIME_FACTOR = 0.95
+#: The same with the loop's quasi-steady contact (docs/vehicle.md, coupled mode: 1.46 to 1.73
+#: over the ideal track's lap, one core).
+COUPLED_QUASI_STEADY_REAL_TIME_FACTOR = 1.45
 _REFERENCE_BRUSHES = 398 * 20  # brushes of the reference grid
 
 

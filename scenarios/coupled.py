@@ -92,17 +92,34 @@ class WheelTyre:
                              f"{', '.join(CONTACTS)}")
         self.held = HeldContact(model, self.state, steady=steady) \
             if contact == "quasi_steady" else None
+        # (time, inputs, held) of the step decided by holds() and not yet taken
+        self._planned: tuple[float, dict[str, float], bool] | None = None
+
+    def holds(self, time: float, vx: float, vy: float, spin: float, camber: float, fz: float,
+              dt: float) -> bool:
+        """Whether the quasi-steady contact holds the step over ``[time, time + dt]`` on these
+        hub inputs (:meth:`step`'s); False in the transient contact. Decided once a step: a
+        hold that ends here is released (:meth:`parrt.quasi_steady_loop.HeldContact.holds`),
+        and :meth:`step` at the same ``time`` takes the decision as it stands."""
+        if self.held is None:
+            return False
+        if self._planned is None or self._planned[0] != time:
+            inputs = loop_inputs(self.model, vx, vy, spin, camber, fz)
+            self._planned = (time, inputs, self.held.holds(time, dt, inputs))
+        return self._planned[2]
 
     def step(self, time: float, vx: float, vy: float, spin: float, camber: float, fz: float,
              dt: float) -> tuple[np.ndarray, float, float, float, float, float]:
         """:meth:`advance` over ``[time, time + dt]``, or with the quasi-steady contact
         (:mod:`parrt.quasi_steady_loop`) the held window's outputs where its indicators
-        allow; the same outputs."""
+        allow (:meth:`holds`); the same outputs."""
         held = self.held
         if held is None:
             return self.advance(vx, vy, spin, camber, fz, dt)
-        inputs = loop_inputs(self.model, vx, vy, spin, camber, fz)
-        if held.holds(time, dt, inputs):
+        holding = self.holds(time, vx, vy, spin, camber, fz, dt)
+        inputs = self._planned[1]
+        self._planned = None
+        if holding:
             return held.hold_step(spin, dt, inputs)
         rows_before = held.row_mass()
         outputs = self.advance(vx, vy, spin, camber, fz, dt)
@@ -267,16 +284,31 @@ class BrushTyres:
             for i in range(len(inputs)):
                 self._step_wheel(i, time, inputs[i], dt, forces, spin_slope)
         else:
+            # held steps (and wheels off the ground) are a little Python each: they run
+            # here, and the transient ones are shared among the threads when two or more
+            # are left (handing one to a thread costs more than it saves)
+            transient = []
+            for i, (vx, vy, spin, camber, fz) in enumerate(inputs):
+                if fz > 0.0 and not self.wheels[i].holds(time, vx, vy, spin, camber, fz, dt):
+                    transient.append(i)
+                else:
+                    self._step_wheel(i, time, inputs[i], dt, forces, spin_slope)
+            if len(transient) < 2:
+                for i in transient:
+                    self._step_wheel(i, time, inputs[i], dt, forces, spin_slope)
+                transient = []
             # each thread takes the next wheel not yet taken (next() on a count is atomic
             # under the GIL): a thread whose tyres step slower, or whose core is slower,
             # takes fewer
             claims = itertools.count()
 
             def share() -> None:
-                while (i := next(claims)) < len(inputs):
+                while (k := next(claims)) < len(transient):
+                    i = transient[k]
                     self._step_wheel(i, time, inputs[i], dt, forces, spin_slope)
 
-            others = [self._executor.submit(share) for _ in range(1, self.threads)]
+            others = [self._executor.submit(share) for _ in range(1, self.threads)] \
+                if transient else []
             errors = []
             try:
                 share()

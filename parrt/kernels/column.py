@@ -180,6 +180,10 @@ def march_column(n_steps, steps_per_pitch, dt, x_start, pitch_length, history_ki
     step_terms = row_constants(brushes, contact_length, travel, dt, n_y)
     band_terms = row_constants(brushes, contact_length, travel, dt / max(band_substeps, 1), n_y)
     member_travel = abs(rolling_speed) * dt
+    # the brush update's parts as run-time integers, not literals: a literal argument would
+    # compile the whole update anew for it (parrt.kernels.brush.layer_step)
+    band_part = n_steps * 0 + 2
+    rest_part = n_steps * 0 + (1 if banded else 0)
     advance = pitch_length / steps_per_pitch
     for step in range(n_steps):
         x_column = x_start - (step + 1) * advance
@@ -221,7 +225,7 @@ def march_column(n_steps, steps_per_pitch, dt, x_start, pitch_length, history_ki
                                  x_position, trail_edge, member_travel, band_width, True)
             # the neighbours are only the column's record: its brush layer skips them
             _column_layer(state, (theta_index, x_sub, y_position), footprint, 0.0, brushes,
-                          motion, h, laws, old, totals, work, 2,
+                          motion, h, laws, old, totals, work, band_part,
                           (member_far, member_travel, band_width), band_terms)
             for t in range(N_TOTALS):
                 if t in (TOTAL_EXIT_ENERGY, TOTAL_WEAR_MASS):
@@ -242,7 +246,7 @@ def march_column(n_steps, steps_per_pitch, dt, x_start, pitch_length, history_ki
             flags[BEHIND, j] = OUT
             flags[AHEAD, j] = OUT
         _column_layer(state, (theta_index, x_far, y_position), footprint, edge_band, brushes,
-                      motion, dt, laws, neighbours, totals, work, 1 if banded else 0,
+                      motion, dt, laws, neighbours, totals, work, rest_part,
                       (member_far, member_travel, band_width), step_terms)
         for t in range(N_TOTALS):
             totals_sum[t] += totals[t] + (band_totals[t] if banded else 0.0)

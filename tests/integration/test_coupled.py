@@ -250,6 +250,23 @@ def test_tyres_on_two_threads_give_the_one_thread_run_to_the_bit(drive_files, co
         np.testing.assert_array_equal(two.kinematics, one.kinematics)
 
 
+def test_quasi_steady_tyres_on_two_threads_give_the_one_thread_run_to_the_bit(drive_files,
+                                                                              coarse_tyre):
+    """With the quasi-steady contact the held steps run on the calling thread and only the
+    transient ones are shared: still no bit of the run changes, and the steady cruise is
+    held most of the time."""
+    drive = load_drive_scenario(drive_files["cruise"])
+    one, two = (run_coupled(drive, coarse_tyre, WHEELS, CHUNK, until=UNTIL, echo=print,
+                            threads=threads, contact="quasi_steady") for threads in (1, 2))
+    assert one.summary["transient_share"] < 0.8
+    for name in one.vehicle_run.data_vars:
+        np.testing.assert_array_equal(two.vehicle_run[name].values,
+                                      one.vehicle_run[name].values, err_msg=name)
+    for a, b in zip(one.states, two.states, strict=True):
+        np.testing.assert_array_equal(b.wear_mass, a.wear_mass)
+        np.testing.assert_array_equal(b.kinematics, a.kinematics)
+
+
 def test_a_tyre_blow_up_on_a_thread_names_the_wheel(drive_files, coarse_tyre, monkeypatch):
     """The blow-up of a tyre on the second thread ends the run as on one thread."""
     from scenarios.coupled import BrushTyres
