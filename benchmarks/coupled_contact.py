@@ -10,7 +10,8 @@ the share of the steps the transient update ran, both wall times, and ends with
     RESULT rtf_transient= rtf_quasi_steady= speedup= transient_share= max_mass_error=
     max_rms_error=
 
-Run (the whole ideal track, two threads: about six minutes on two idle cores):
+Run (the whole ideal track, two threads: about three minutes on two idle cores; the calm route
+about four):
 
     python benchmarks/coupled_contact.py [--drive scenarios/vehicles/calm_route_drive.yaml]
                                          [--duration 0] [--threads 2] [--first transient]
