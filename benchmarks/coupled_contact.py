@@ -28,8 +28,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from parrt.parameters import load_tyre  # noqa: E402
-from scenarios.coupled import CONTACTS, run_coupled  # noqa: E402
+from scenarios.coupled import run_coupled  # noqa: E402
 from scenarios.drive_command import load_drive_scenario  # noqa: E402
+from scenarios.run_modes import CONTACT  # noqa: E402
 from vehicle.simulation import WHEELS  # noqa: E402
 
 DRIVE = ROOT / "scenarios" / "vehicles" / "ideal_track_drive.yaml"
@@ -47,7 +48,7 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=0.0,
                         help="simulated seconds from the start (0: the whole track)")
     parser.add_argument("--threads", type=int, default=2, help="threads of the four tyres")
-    parser.add_argument("--first", choices=CONTACTS, default="quasi_steady",
+    parser.add_argument("--first", choices=CONTACT.names(), default="quasi_steady",
                         help="which contact runs first")
     args = parser.parse_args()
     until = args.duration if args.duration > 0.0 else None
@@ -55,10 +56,10 @@ def main() -> None:
     tyre = load_tyre(TYRE)
     quiet = {"echo": lambda text: None, "threads": args.threads}
     began = time.perf_counter()
-    for contact in CONTACTS:
+    for contact in CONTACT.names():
         run_coupled(drive, tyre, WHEELS[:1], CHUNK, until=0.05, contact=contact, **quiet)
     print(f"compilation and warm-up: {time.perf_counter() - began:.1f} s", flush=True)
-    order = [args.first, *(c for c in CONTACTS if c != args.first)]
+    order = [args.first, *(c for c in CONTACT.names() if c != args.first)]
     runs, walls = {}, {}
     for contact in order:
         began = time.perf_counter()

@@ -19,7 +19,7 @@ def registries() -> dict[str, object]:
     from parrt.footprint import FOOTPRINT_MODELS
     from parrt.friction import FRICTION_LAWS
     from parrt.wear import WEAR_LAWS
-    from scenarios.run_modes import COUPLING
+    from scenarios.run_modes import CONTACT, COUPLING
     from tracks.sections import SECTION_KINDS
     from vehicle.effects import EFFECTS
     from wearmaps.mileage import PROFILE_FEEDBACK
@@ -29,6 +29,7 @@ def registries() -> dict[str, object]:
         "tyre file, wear.model": WEAR_LAWS,
         "tyre file, footprint.model": FOOTPRINT_MODELS,
         "run scenario, coupling": COUPLING,
+        "run scenario, contact": CONTACT,
         "run scenario, mileage.profile_feedback": PROFILE_FEEDBACK,
         "track file, sections[].kind": SECTION_KINDS,
         "parrt diagnose --effects (effects beyond the nominal car)": EFFECTS,

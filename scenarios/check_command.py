@@ -38,6 +38,12 @@ COUPLED_REAL_TIME_FACTOR = 0.6
 #: The same with the loop's quasi-steady contact (docs/vehicle.md, coupled mode: 1.46 to 1.73
 #: over the ideal track's lap, one core).
 COUPLED_QUASI_STEADY_REAL_TIME_FACTOR = 1.45
+#: The brush tyres' real-time factors by contact mode (scenarios.run_modes.CONTACT), in the
+#: two-stage chain and in coupled mode.
+BRUSH_FACTORS = {"transient": BRUSH_REAL_TIME_FACTOR,
+                 "quasi_steady": QUASI_STEADY_REAL_TIME_FACTOR}
+COUPLED_FACTORS = {"transient": COUPLED_REAL_TIME_FACTOR,
+                   "quasi_steady": COUPLED_QUASI_STEADY_REAL_TIME_FACTOR}
 _REFERENCE_BRUSHES = 398 * 20  # brushes of the reference grid
 
 
@@ -164,12 +170,9 @@ def _run_plan(file: Path, workers: int) -> list[tuple[str, float]]:
 
         intervals = len(mileage_plan(mileage, drive.track.length).spans())
         laps += intervals * (2 if mileage.compare_without_feedback else 1)
-    real_time_factor = (QUASI_STEADY_REAL_TIME_FACTOR if brush.contact == "quasi_steady"
-                        else BRUSH_REAL_TIME_FACTOR)
+    real_time_factor = BRUSH_FACTORS[brush.contact]
     if scenario.coupling == "coupled":
-        coupled_factor = (COUPLED_QUASI_STEADY_REAL_TIME_FACTOR if brush.contact ==
-                          "quasi_steady" else COUPLED_REAL_TIME_FACTOR)
-        brush_seconds = lap * scale * len(wheels) / 4 / coupled_factor
+        brush_seconds = lap * scale * len(wheels) / 4 / COUPLED_FACTORS[brush.contact]
     else:
         brush_seconds = laps * lap * scale * len(wheels) / real_time_factor / max(
             1, min(workers, len(wheels)))

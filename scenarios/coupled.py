@@ -58,10 +58,6 @@ from scenarios.schema import DriveScenario
 from vehicle import kernels as vk
 from vehicle.simulation import WHEELS, TyreBlowUpError
 
-# the brush contacts of the loop: every step transient, or held where steady
-# (parrt.quasi_steady_loop); scenarios.pipeline.CONTACT_MODES names the same
-CONTACTS = ("transient", "quasi_steady")
-
 
 class WheelTyre:
     """One wheel's brush tyre: its model, its state, and what its steps reuse.
@@ -87,11 +83,13 @@ class WheelTyre:
         self._totals = np.zeros((0, N_TOTALS))
         self._structure = np.zeros((0, N_STRUCTURE))
         self.times = StepTimes()
-        if contact not in CONTACTS:
+        from scenarios.run_modes import CONTACT
+
+        if contact not in CONTACT:
             raise ValueError(f"unknown contact {contact!r}: expected one of "
-                             f"{', '.join(CONTACTS)}")
+                             f"{', '.join(CONTACT.names())}")
         self.held = HeldContact(model, self.state, steady=steady) \
-            if contact == "quasi_steady" else None
+            if CONTACT.get(contact).held else None
         # (time, inputs, held) of the step decided by holds() and not yet taken
         self._planned: tuple[float, dict[str, float], bool] | None = None
 
@@ -517,7 +515,7 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
                                wheel_forces[i])
         data.attrs.update({"coupling": "coupled", "vehicle_time_step_s": dt,
                            "chunk_s": tyres.steps_per_chunk * dt, "contact": contact})
-        if contact == "quasi_steady":
+        if tyres.wheels[i].held is not None:
             data["transient_update"] = ("time", transient[i], {
                 "long_name": "share of the chunk's vehicle steps the transient brush update "
                              "ran (else the steady window was held: parrt.quasi_steady_loop)",
@@ -542,7 +540,7 @@ def run_coupled(drive: DriveScenario, tyre: TyreParameters, wheels: Sequence[str
         "overhead_share": 1.0 - times.brush / run.wall_time,
         "contact": contact,
     }
-    if contact == "quasi_steady":
+    if tyres.wheels[0].held is not None:
         summary["transient_share"] = float(np.mean(transient))
     return PipelineRun(vehicle_run, tyre_runs, states, summary)
 

@@ -10,9 +10,9 @@ Scenario keys (paths relative to the scenario file)::
     wheels      wheels whose brush tyres are mapped, some of LF, RF, LR, RR
     chunk       [s] the brush tyres' outputs are means over chunks of this length
     coupling    entry of COUPLING (optional): two_stage (default, seed 002) or coupled
-    contact     the brush tyres' contact update (optional): transient (every step) or
-                quasi_steady (the two-stage chain: parrt.quasi_steady; coupled mode:
-                parrt.quasi_steady_loop); default DEFAULT_CONTACT
+    contact     entry of CONTACT, the brush tyres' contact update (optional): transient
+                (every step) or quasi_steady (the two-stage chain: parrt.quasi_steady;
+                coupled mode: parrt.quasi_steady_loop); default DEFAULT_CONTACT
     grid        brush grid override (optional): pitch [m] and/or rows
     mileage     long mileage (optional): see scenarios.mileage_run
     sweep       sensitivity sweep for `parrt sweep` (optional; `parrt run` runs the nominal
@@ -32,7 +32,7 @@ import numpy as np
 
 from parrt.parameters import INTEGER_PARAMETERS, load_tyre, read_parameter
 from scenarios.mileage_run import load_mileage
-from scenarios.run_modes import COUPLING, LapRun, Progress, WheelPool
+from scenarios.run_modes import CONTACT, COUPLING, LapRun, Progress, WheelPool
 from scenarios.schema import BrushRun, DriveInputs, GridOverride, MileageSettings, RunScenario
 from toolbox.files import atomic_output, netcdf_to
 from toolbox.inputs import (
@@ -51,8 +51,7 @@ if TYPE_CHECKING:  # imported where used: `parrt check` reads this module withou
 
 SCENARIO_KEYS = ("name", "drive", "tyre", "wheels", "chunk", "coupling", "contact", "grid",
                  "mileage", "sweep")
-CONTACT_MODES = ("transient", "quasi_steady")  # scenarios.run_modes._wheel_job runs each
-DEFAULT_CONTACT = "quasi_steady"  # its error against transient: docs/tyre.md
+DEFAULT_CONTACT = "quasi_steady"  # its error against transient: docs/tyre.md, docs/vehicle.md
 GRID_KEYS = {"pitch": "circumferential_pitch", "rows": "lateral_rows"}
 
 
@@ -95,10 +94,7 @@ def load_run_scenario(file: str | Path) -> RunScenario:
                              line=key_line(data, "tyre"), expected="a tyre parameter file")
     coupling = str(data.get("coupling", "two_stage"))
     contact = str(data.get("contact", DEFAULT_CONTACT))
-    if contact not in CONTACT_MODES:
-        raise InputError(f"contact {contact!r}", file=file, key="contact",
-                         line=key_line(data, "contact"), expected=" or ".join(CONTACT_MODES),
-                         suggestions=closest(contact, CONTACT_MODES))
+    CONTACT.get(contact, file=str(file), key="contact", line=key_line(data, "contact"))
     COUPLING.get(coupling, file=str(file), key="coupling", line=key_line(data, "coupling"))
     mileage = load_mileage(data["mileage"], file=file, line=key_line(data, "mileage")) \
         if "mileage" in data else None

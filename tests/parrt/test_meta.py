@@ -38,6 +38,8 @@ PHYSICS_SLOTS = {"friction law", "wear law", "footprint model", "profile feedbac
 OTHER_SLOTS = {
     "section kind": "track geometry (a track is made of sections; there is no track without)",
     "coupling mode": "how the car and its tyres are run together",
+    "contact mode": "how often the brush tyre's contact is updated (a numerical choice; the "
+                    "transient update is the reference)",
     "channel": "names of recorded quantities",
 }
 # public functions of parrt and toolbox whose parameters are not all documented yet, by module
