@@ -28,9 +28,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from parrt.parameters import load_tyre  # noqa: E402
+from scenarios.contacts import CONTACT  # noqa: E402
 from scenarios.coupled import run_coupled  # noqa: E402
 from scenarios.drive_command import load_drive_scenario  # noqa: E402
-from scenarios.run_modes import CONTACT  # noqa: E402
 from vehicle.simulation import WHEELS  # noqa: E402
 
 DRIVE = ROOT / "scenarios" / "vehicles" / "ideal_track_drive.yaml"

@@ -19,7 +19,8 @@ def registries() -> dict[str, object]:
     from parrt.footprint import FOOTPRINT_MODELS
     from parrt.friction import FRICTION_LAWS
     from parrt.wear import WEAR_LAWS
-    from scenarios.run_modes import CONTACT, COUPLING
+    from scenarios.contacts import CONTACT
+    from scenarios.run_modes import COUPLING
     from tracks.sections import SECTION_KINDS
     from vehicle.effects import EFFECTS
     from wearmaps.mileage import PROFILE_FEEDBACK

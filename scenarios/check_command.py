@@ -38,7 +38,7 @@ COUPLED_REAL_TIME_FACTOR = 0.6
 #: The same with the loop's quasi-steady contact (docs/vehicle.md, coupled mode: 1.46 to 1.73
 #: over the ideal track's lap, one core).
 COUPLED_QUASI_STEADY_REAL_TIME_FACTOR = 1.45
-#: The brush tyres' real-time factors by contact mode (scenarios.run_modes.CONTACT), in the
+#: The brush tyres' real-time factors by contact mode (scenarios.contacts.CONTACT), in the
 #: two-stage chain and in coupled mode.
 BRUSH_FACTORS = {"transient": BRUSH_REAL_TIME_FACTOR,
                  "quasi_steady": QUASI_STEADY_REAL_TIME_FACTOR}

@@ -54,6 +54,7 @@ from parrt.stepper import (
     step_size,
     to_wheel_frame,
 )
+from scenarios.contacts import CONTACT
 from scenarios.schema import DriveScenario
 from vehicle import kernels as vk
 from vehicle.simulation import WHEELS, TyreBlowUpError
@@ -83,8 +84,6 @@ class WheelTyre:
         self._totals = np.zeros((0, N_TOTALS))
         self._structure = np.zeros((0, N_STRUCTURE))
         self.times = StepTimes()
-        from scenarios.run_modes import CONTACT
-
         if contact not in CONTACT:
             raise ValueError(f"unknown contact {contact!r}: expected one of "
                              f"{', '.join(CONTACT.names())}")

@@ -31,8 +31,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from parrt.parameters import INTEGER_PARAMETERS, load_tyre, read_parameter
+from scenarios.contacts import CONTACT
 from scenarios.mileage_run import load_mileage
-from scenarios.run_modes import CONTACT, COUPLING, LapRun, Progress, WheelPool
+from scenarios.run_modes import COUPLING, LapRun, Progress, WheelPool
 from scenarios.schema import BrushRun, DriveInputs, GridOverride, MileageSettings, RunScenario
 from toolbox.files import atomic_output, netcdf_to
 from toolbox.inputs import (

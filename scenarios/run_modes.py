@@ -17,6 +17,7 @@ import numpy as np
 
 from parrt.parameters import load_tyre
 from parrt.processes import worker_pool
+from scenarios.contacts import CONTACT
 from toolbox.registry import Registry
 
 if TYPE_CHECKING:  # annotations only: `parrt check` reads this module without xarray
@@ -70,42 +71,11 @@ class _Mode:
 COUPLING: Registry[_Mode] = Registry("coupling mode")
 
 
-class _Contact:
-    """A contact mode of the brush tyres (the scenario's ``contact``): the function that runs a
-    wheel on a hub history (``module:function``, imported in the worker that runs it) and
-    whether coupled mode holds steady steps (:mod:`parrt.quasi_steady_loop`)."""
-
-    def __init__(self, simulate: str, held: bool, doc: str) -> None:
-        self.simulate = simulate
-        self.held = held
-        self.__doc__ = doc
-
-    def function(self) -> Callable:
-        """The simulation-mode function, ``(model, history, chunk=...) -> (Dataset, state)``."""
-        import importlib
-
-        module, name = self.simulate.split(":")
-        return getattr(importlib.import_module(module), name)
-
-
-CONTACT: Registry[_Contact] = Registry("contact mode")
-CONTACT.register("transient")(_Contact(
-    "parrt.simulate:simulate_history", False,
-    "Every brush step of the lap, the reference: the transient update of the whole patch "
-    "(parrt.simulate; in coupled mode at every vehicle step)."))
-CONTACT.register("quasi_steady")(_Contact(
-    "parrt.quasi_steady:simulate_history_quasi_steady", True,
-    "Where the hub inputs hold still for many patch transits, the steady field is carried "
-    "instead of updated (parrt.quasi_steady; in coupled mode held steps, "
-    "parrt.quasi_steady_loop), within 2 % of the transient update (docs/tyre.md, "
-    "docs/vehicle.md)."))
-
-
 def _wheel_job(tyre_file: str, history, chunk: float, pitch: float | None, rows: int | None,
                worn_depth: np.ndarray | None, contact: str = "transient"):
     """One wheel's brush-tyre run on a hub history (in a worker process): its chunk Dataset
     and its lost mass per brush [kg]; ``worn_depth`` [m] per row, None for a new tyre;
-    ``contact`` an entry of :data:`CONTACT`."""
+    ``contact`` an entry of :data:`scenarios.contacts.CONTACT`."""
     from parrt.model import TyreModel
 
     model = TyreModel(load_tyre(tyre_file), pitch=pitch, rows=rows, worn_depth=worn_depth)
