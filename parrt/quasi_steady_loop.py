@@ -113,7 +113,7 @@ class _Window:
     time: float
     inputs: dict[str, float]
     mean: np.ndarray  # mean contact totals over the step (parrt.kernels.TOTAL_*)
-    forces: tuple[float, float, float, float, float]  # mean Fx, Fy (wheel frame), Fx, Fy, Mz
+    forces: tuple[float, float, float]  # mean Fx, Fy (wheel frame) [N], mean Mz [N m]
     row_rate: np.ndarray  # wear rate of each row [kg/s]
     steady: tuple[float, float, float] = (0.0, 0.0, 0.0)  # the steady Fx, Fy, Mz at inputs
 
@@ -214,7 +214,7 @@ class HeldContact:
         mean = window.mean.copy()
         mean[TOTAL_WEAR_MASS] = float(mass.sum())
         self.held_steps += 1
-        fx, fy, _, _, mz = window.forces
+        fx, fy, mz = window.forces
         if self.steady is not None:
             now = self._steady(inputs)
             fx += now[0] - window.steady[0]
@@ -320,7 +320,7 @@ class HeldContact:
         # a held step hands the car the window's means (its end-of-step forces carry the
         # pitch's ripple, which a held field does not have)
         return _Window(end, inputs, np.array(mean),
-                       (forces[0], forces[1], forces[0], forces[1], float(mean[TOTAL_MZ])),
+                       (forces[0], forces[1], float(mean[TOTAL_MZ])),
                        row_mass / dt)
 
     def _after_span(self, window: _Window) -> float:

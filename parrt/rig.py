@@ -321,8 +321,9 @@ class ColumnMarch:
         x_start = self.radius * (front * self.pitch_angle - state.rotation[0])
         n_steps = 2 * half_count * per_pitch
         n_y = model.grid.n_y
-        banded = (model.coupling[0] > 0.0 or model.coupling[1] > 0.0) and layer[10] > 1
-        shape = (n_steps + 1, layer[10] if banded else 1, n_y)
+        band_substeps = int(model.tyre.values["trailing_substeps"])
+        banded = (model.coupling[0] > 0.0 or model.coupling[1] > 0.0) and band_substeps > 1
+        shape = (n_steps + 1, band_substeps if banded else 1, n_y)
         record = self._record
         known = record is not None and record[0].shape[:3] == shape
         if not known:
